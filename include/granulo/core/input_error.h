@@ -1,0 +1,31 @@
+#ifndef GRANULO_CORE_INPUT_ERROR_H
+#define GRANULO_CORE_INPUT_ERROR_H
+
+#include <stdexcept>
+#include <string>
+
+namespace granulo::core
+{
+  /// Error in user input (parameter file, command line, data file).
+  /// The message is one line and names the file, entry or line at fault;
+  /// the application prints it and exits non-zero.
+  class InputError : public std::runtime_error
+  {
+  public:
+    explicit InputError(const std::string &message);
+  };
+
+  /// A computation that ran but failed (for instance a solve that did not
+  /// converge). Reported like InputError, but with its own exit code.
+  class SolveError : public std::runtime_error
+  {
+  public:
+    explicit SolveError(const std::string &message);
+  };
+
+  /// Collapse white space (including newlines) to single blanks, so that
+  /// messages coming from libraries fit on one line.
+  std::string one_line(const std::string &text);
+} // namespace granulo::core
+
+#endif

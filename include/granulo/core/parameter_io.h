@@ -1,0 +1,34 @@
+#ifndef GRANULO_CORE_PARAMETER_IO_H
+#define GRANULO_CORE_PARAMETER_IO_H
+
+#include <string>
+#include <vector>
+
+namespace dealii
+{
+  class ParameterHandler;
+}
+
+namespace granulo::core
+{
+  /// Read a parameter file into @p prm (whose entries are already declared),
+  /// then apply command-line overrides of the form "Section/Sub/Entry=value".
+  /// Every failure (unreadable file, unknown entry or subsection, value not
+  /// matching its pattern) is rethrown as a one-line InputError that names
+  /// the file and line or the override at fault.
+  void read_parameters(dealii::ParameterHandler       &prm,
+                       const std::string              &filename,
+                       const std::vector<std::string> &overrides);
+
+  /// Apply one override "Section/Sub/Entry=value" to @p prm.
+  void apply_override(dealii::ParameterHandler &prm,
+                      const std::string        &override_text);
+
+  /// Throw an InputError "FILE: Section/Entry: message" unless @p condition.
+  void require(bool               condition,
+               const std::string &filename,
+               const std::string &entry,
+               const std::string &message);
+} // namespace granulo::core
+
+#endif

@@ -1,0 +1,8 @@
+add_executable(granulo main.cc)
+granulo_setup_target(granulo)
+target_link_libraries(granulo granulo_fem granulo_core)
+if(TARGET granulo_dem)
+  target_link_libraries(granulo granulo_dem)
+  target_compile_definitions(granulo PRIVATE GRANULO_HAVE_DEM)
+endif()
+set_target_properties(granulo PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)

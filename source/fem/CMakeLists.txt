@@ -1,0 +1,4 @@
+add_library(granulo_fem STATIC
+  solve_command.cc)
+granulo_setup_target(granulo_fem)
+target_link_libraries(granulo_fem granulo_core nlohmann_json::nlohmann_json)
