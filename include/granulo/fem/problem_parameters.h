@@ -1,0 +1,143 @@
+#ifndef GRANULO_FEM_PROBLEM_PARAMETERS_H
+#define GRANULO_FEM_PROBLEM_PARAMETERS_H
+
+#include <granulo/fem/rheology.h>
+
+#include <string>
+
+namespace dealii
+{
+  class ParameterHandler;
+}
+
+namespace granulo::fem
+{
+  enum class CoordinateSystem
+  {
+    axisymmetric,
+    cartesian
+  };
+
+  /// Subsection "Geometry". Boundary ids: 1D annulus 0 = inner wall,
+  /// 1 = outer wall; 1D plane shear 0 = bottom, 1 = top; 2D annulus
+  /// 0 = inner, 1 = outer, 2 = bottom, 3 = top.
+  struct GeometryParameters
+  {
+    enum class Type
+    {
+      annulus,
+      split_bottom,
+      plane_shear,
+      mesh_file
+    };
+    Type        type         = Type::annulus;
+    double      inner_radius = 0.06;
+    double      outer_radius = 0.12;
+    double      height       = 0.04;
+    double      split_radius = 0.085;
+    std::string mesh_file;
+
+    static void declare_parameters(dealii::ParameterHandler &prm);
+    void parse_parameters(dealii::ParameterHandler &prm,
+                          const std::string        &filename);
+  };
+
+  /// Subsection "Material".
+  struct MaterialParameters
+  {
+    double grain_diameter = 2e-3;
+    double grain_density  = 2450.;
+    double solid_fraction = 0.62;
+
+    static void declare_parameters(dealii::ParameterHandler &prm);
+    void parse_parameters(dealii::ParameterHandler &prm,
+                          const std::string        &filename);
+  };
+
+  /// Subsection "Loading": P = max(P_conf + phi rho_s g (H - y), P_floor)
+  /// in planar scenes with gravity, P = P_conf in 1D radial scenes.
+  struct LoadingParameters
+  {
+    double confining_pressure = 1e4;
+    double gravity            = 0.;
+    double pressure_floor     = 0.;
+
+    static void declare_parameters(dealii::ParameterHandler &prm);
+    void parse_parameters(dealii::ParameterHandler &prm,
+                          const std::string        &filename);
+  };
+
+  /// Subsection "Boundary conditions".
+  struct BoundaryParameters
+  {
+    double inner_wall_angular_velocity = 1.;
+    double outer_wall_angular_velocity = 0.;
+    double bottom_wall_velocity        = 0.;
+    double top_wall_velocity           = 1e-3;
+    enum class FluidityCondition
+    {
+      zero_flux,
+      prescribed
+    };
+    FluidityCondition fluidity_condition = FluidityCondition::zero_flux;
+    double            wall_fluidity      = 1.;
+
+    static void declare_parameters(dealii::ParameterHandler &prm);
+    void parse_parameters(dealii::ParameterHandler &prm,
+                          const std::string        &filename);
+  };
+
+  /// Subsection "Discretization".
+  struct DiscretizationParameters
+  {
+    unsigned int degree          = 3;
+    unsigned int n_cells         = 120;
+    unsigned int n_cells_along_z = 8;
+
+    static void declare_parameters(dealii::ParameterHandler &prm);
+    void parse_parameters(dealii::ParameterHandler &prm,
+                          const std::string        &filename);
+  };
+
+  /// Subsection "Nonlinear solver".
+  struct NonlinearSolverParameters
+  {
+    enum class Method
+    {
+      newton,
+      picard
+    };
+    Method       method         = Method::newton;
+    double       tolerance      = 1e-10;
+    unsigned int max_iterations = 100;
+    bool         line_search    = true;
+    bool         verbose        = true;
+
+    static void declare_parameters(dealii::ParameterHandler &prm);
+    void parse_parameters(dealii::ParameterHandler &prm,
+                          const std::string        &filename);
+  };
+
+  /// Every parameter of `granulo solve`.
+  struct ProblemParameters
+  {
+    unsigned int              dimension         = 1;
+    CoordinateSystem          coordinate_system = CoordinateSystem::axisymmetric;
+    GeometryParameters        geometry;
+    MaterialParameters        material;
+    LoadingParameters         loading;
+    BoundaryParameters        boundary;
+    Rheology                  rheology;
+    DiscretizationParameters  discretization;
+    NonlinearSolverParameters solver;
+    std::string               output_directory = "output";
+
+    static void declare_parameters(dealii::ParameterHandler &prm);
+    /// Parse and check consistency; throws core::InputError naming
+    /// @p filename and the entry at fault.
+    void parse_parameters(dealii::ParameterHandler &prm,
+                          const std::string        &filename);
+  };
+} // namespace granulo::fem
+
+#endif

@@ -1,0 +1,166 @@
+#ifndef GRANULO_FEM_STEADY_SOLVER_H
+#define GRANULO_FEM_STEADY_SOLVER_H
+
+#include <deal.II/base/point.h>
+
+#include <deal.II/dofs/dof_handler.h>
+
+#include <deal.II/fe/fe_system.h>
+
+#include <deal.II/grid/tria.h>
+
+#include <deal.II/lac/affine_constraints.h>
+#include <deal.II/lac/sparse_matrix.h>
+#include <deal.II/lac/sparsity_pattern.h>
+#include <deal.II/lac/vector.h>
+
+#include <granulo/fem/problem_parameters.h>
+
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace granulo::fem
+{
+  /// Fields derived from the solution at one point (SI units).
+  struct PointValues
+  {
+    double coordinate; ///< r (axisymmetric) or y (cartesian); 1D only
+    double omega;      ///< angular velocity, or v_x in cartesian scenes
+    double velocity;   ///< v_theta = r omega, or v_x
+    double g;          ///< fluidity gamma_dot / mu
+    double mu;         ///< stress ratio
+    double I;          ///< inertial number
+    double P;          ///< pressure
+    double gamma_dot;  ///< equivalent shear rate
+    double phi;        ///< packing fraction phi(I)
+  };
+
+  /// What a nonlinear solve did.
+  struct SolveReport
+  {
+    bool                converged  = false;
+    unsigned int        iterations = 0;
+    std::vector<double> residual_history;
+    std::vector<double> step_lengths;
+    /// Local model: regularisation of each continuation stage.
+    std::vector<double> continuation_stages;
+    std::string         failure_reason;
+    double              wall_time_s = 0;
+  };
+
+  /// Steady solver for omega (or v_x) and, in the non-local model, the
+  /// logarithm of the fluidity h = ln g.
+  ///
+  /// Working with h instead of g keeps g positive in every Newton iterate
+  /// and gives the exponentially decaying creeping tails relative accuracy
+  /// (ln g is nearly linear there). The weak forms are those of DESIGN
+  /// section 2 with g = exp(h):
+  ///   int (P/g) s^2 grad(omega).grad(w) dV = 0,
+  ///   int g grad(h).grad(psi) + (g - g_loc(mu, P)) psi / xi^2 dV = 0,
+  /// s = r (axisymmetric) or 1, dV = s dx, mu = s |grad omega| / g.
+  /// The local model has omega only, with the regularised viscosity of
+  /// Rheology::local_viscosity.
+  template <int dim>
+  class SteadySolver
+  {
+  public:
+    explicit SteadySolver(const ProblemParameters &parameters);
+
+    /// Mesh, dofs, constraints and initial guess.
+    void setup();
+    /// Nonlinear solve with the configured method; returns its report.
+    SolveReport solve();
+
+    /// Residual (with constraints of the Newton update applied) and,
+    /// if @p jacobian is true, the exact Jacobian, at the current solution.
+    void assemble(bool jacobian);
+
+    /// The residual R(u) without constraints, for finite-difference tests
+    /// and reaction (torque) computation.
+    dealii::Vector<double> unconstrained_residual() const;
+    /// The exact Jacobian without constraints (finite-difference tests).
+    void unconstrained_jacobian(dealii::SparseMatrix<double> &J) const;
+
+    /// Torque per unit height exerted by each wall on the material
+    /// (axisymmetric: 2 pi sum of wall reactions, N m / m in 1D, N m in 2D),
+    /// or wall shear stress (cartesian 1D, Pa); keyed by wall name.
+    std::map<std::string, double> wall_loads() const;
+
+    /// Derived fields at a point.
+    PointValues point_values(const dealii::Point<dim> &p) const;
+
+    /// 1D: values at degree+1 equally spaced points in every cell, ordered
+    /// along the coordinate. 2D: along the top surface.
+    std::vector<PointValues> profile() const;
+
+    /// Names of the walls with their boundary ids.
+    std::vector<std::pair<std::string, unsigned int>> walls() const;
+
+    void write_vtu(const std::string &directory) const;
+
+    unsigned int n_dofs() const { return dof_handler.n_dofs(); }
+    bool nonlocal() const
+    {
+      return params.rheology.model == Rheology::Model::nonlocal;
+    }
+
+    dealii::Vector<double>       &solution_vector() { return solution; }
+    const dealii::Vector<double> &current_residual() const { return residual; }
+    const dealii::SparseMatrix<double> &jacobian() const { return system_matrix; }
+    const dealii::DoFHandler<dim>      &dofs() const { return dof_handler; }
+    const ProblemParameters            &parameters() const { return params; }
+    Rheology                           &rheology() { return params.rheology; }
+
+  private:
+    void make_grid();
+    void setup_system();
+    void set_initial_guess();
+    void apply_boundary_values(dealii::Vector<double> &u) const;
+    double pressure(const dealii::Point<dim> &p) const;
+    double radial_weight(const dealii::Point<dim> &p) const;
+    double wall_velocity(unsigned int boundary_id) const;
+    bool   velocity_prescribed_on(unsigned int boundary_id) const;
+
+    template <typename MatrixType>
+    void assemble_system(const dealii::Vector<double>        &u,
+                         const dealii::AffineConstraints<double> *constraints,
+                         MatrixType                          *matrix,
+                         dealii::Vector<double>              &rhs) const;
+
+    /// Scaled residual: max_i |R_i| / (|J_ii| scale_i), see the
+    /// Tolerance parameter.
+    double scaled_residual_norm(const dealii::Vector<double> &R,
+                                const dealii::Vector<double> &u) const;
+    /// One Newton step with backtracking; @p frozen_component >= 0 keeps
+    /// that component fixed (Picard half-steps). Returns the step length.
+    double newton_step(int frozen_component, double &norm);
+    SolveReport solve_newton();
+    SolveReport solve_picard();
+    SolveReport solve_local();
+
+    ProblemParameters params;
+
+    dealii::Triangulation<dim>           triangulation;
+    std::unique_ptr<dealii::FESystem<dim>> fe;
+    dealii::DoFHandler<dim>              dof_handler;
+
+    /// Homogeneous constraints of Newton updates (Dirichlet walls).
+    dealii::AffineConstraints<double> update_constraints;
+    /// The same plus the frozen component of a Picard half-step.
+    std::vector<dealii::AffineConstraints<double>> frozen_constraints;
+
+    dealii::SparsityPattern      sparsity_pattern;
+    dealii::SparseMatrix<double> system_matrix;
+    dealii::Vector<double>       solution;
+    dealii::Vector<double>       residual;
+    dealii::Vector<double>       jacobian_diagonal;
+    /// true for the dofs of h = ln g (empty in the local model).
+    std::vector<bool>            is_h_dof;
+    double                       velocity_scale = 1.;
+    mutable bool                 hit_jop_cap    = false;
+  };
+} // namespace granulo::fem
+
+#endif

@@ -1,0 +1,296 @@
+#include <deal.II/base/parameter_handler.h>
+
+#include <granulo/core/parameter_io.h>
+#include <granulo/fem/problem_parameters.h>
+
+#include <filesystem>
+
+namespace granulo::fem
+{
+  using core::require;
+  using dealii::Patterns::Bool;
+  using dealii::Patterns::Double;
+  using dealii::Patterns::FileName;
+  using dealii::Patterns::Integer;
+  using dealii::Patterns::Selection;
+
+  void GeometryParameters::declare_parameters(dealii::ParameterHandler &prm)
+  {
+    prm.enter_subsection("Geometry");
+    prm.declare_entry("Type", "annulus",
+                      Selection("annulus|split bottom|plane shear|mesh file"),
+                      "annulus: cell between inner and outer cylinders "
+                      "(1D: R_in <= r <= R_out; 2D: meridional plane with "
+                      "bottom and top). plane shear: layer 0 <= y <= Height "
+                      "between a bottom wall and a top plate. split bottom "
+                      "and mesh file: 2D only.");
+    prm.declare_entry("Inner radius", "0.06", Double(0.),
+                      "Inner cylinder radius R_in [m], >= 0.");
+    prm.declare_entry("Outer radius", "0.12", Double(0.),
+                      "Outer cylinder radius R_out [m], > R_in.");
+    prm.declare_entry("Height", "0.04", Double(0.),
+                      "Fill height or layer thickness H [m], > 0.");
+    prm.declare_entry("Split radius", "0.085", Double(0.),
+                      "Split-bottom cells: radius R_s of the split [m], "
+                      "R_in < R_s < R_out.");
+    prm.declare_entry("Mesh file", "", FileName(),
+                      "Gmsh .msh file for Type = mesh file.");
+    prm.leave_subsection();
+  }
+
+  void GeometryParameters::parse_parameters(dealii::ParameterHandler &prm,
+                                            const std::string &filename)
+  {
+    prm.enter_subsection("Geometry");
+    const std::string t = prm.get("Type");
+    type = t == "annulus"      ? Type::annulus :
+           t == "split bottom" ? Type::split_bottom :
+           t == "plane shear"  ? Type::plane_shear :
+                                 Type::mesh_file;
+    inner_radius = prm.get_double("Inner radius");
+    outer_radius = prm.get_double("Outer radius");
+    height       = prm.get_double("Height");
+    split_radius = prm.get_double("Split radius");
+    mesh_file    = prm.get("Mesh file");
+    prm.leave_subsection();
+
+    if (type == Type::annulus || type == Type::split_bottom)
+      require(outer_radius > inner_radius, filename, "Geometry/Outer radius",
+              "must be larger than Inner radius (" +
+                std::to_string(inner_radius) + " m)");
+    if (type == Type::split_bottom)
+      require(split_radius > inner_radius && split_radius < outer_radius,
+              filename, "Geometry/Split radius",
+              "must lie between Inner radius and Outer radius");
+    if (type == Type::plane_shear)
+      require(height > 0, filename, "Geometry/Height", "must be > 0");
+    if (type == Type::mesh_file)
+      require(std::filesystem::is_regular_file(mesh_file), filename,
+              "Geometry/Mesh file", "cannot read '" + mesh_file + "'");
+  }
+
+  void MaterialParameters::declare_parameters(dealii::ParameterHandler &prm)
+  {
+    prm.enter_subsection("Material");
+    prm.declare_entry("Grain diameter", "0.002", Double(),
+                      "Mean grain diameter d [m], > 0.");
+    prm.declare_entry("Grain density", "2450", Double(),
+                      "Grain material density rho_s [kg/m^3], > 0.");
+    prm.declare_entry("Solid fraction", "0.62", Double(0., 1.),
+                      "Solid fraction phi used in the lithostatic pressure "
+                      "phi rho_s g (H - y) [-], 0 < phi <= 1.");
+    prm.leave_subsection();
+  }
+
+  void MaterialParameters::parse_parameters(dealii::ParameterHandler &prm,
+                                            const std::string &filename)
+  {
+    prm.enter_subsection("Material");
+    grain_diameter = prm.get_double("Grain diameter");
+    grain_density  = prm.get_double("Grain density");
+    solid_fraction = prm.get_double("Solid fraction");
+    prm.leave_subsection();
+    require(grain_diameter > 0, filename, "Material/Grain diameter",
+            "must be > 0");
+    require(grain_density > 0, filename, "Material/Grain density",
+            "must be > 0");
+    require(solid_fraction > 0, filename, "Material/Solid fraction",
+            "must be > 0");
+  }
+
+  void LoadingParameters::declare_parameters(dealii::ParameterHandler &prm)
+  {
+    prm.enter_subsection("Loading");
+    prm.declare_entry("Confining pressure", "1e4", Double(0.),
+                      "Pressure P_conf [Pa]: uniform in radial 1D scenes, "
+                      "applied at the top (plate or free-surface surcharge) "
+                      "in scenes with gravity.");
+    prm.declare_entry("Gravity", "0", Double(0.),
+                      "Gravitational acceleration g [m/s^2], acting along -y "
+                      "(planar) or -z (2D axisymmetric). Ignored by 1D radial "
+                      "scenes.");
+    prm.declare_entry("Pressure floor", "0", Double(0.),
+                      "Lower bound on P [Pa] (for free surfaces without "
+                      "surcharge).");
+    prm.leave_subsection();
+  }
+
+  void LoadingParameters::parse_parameters(dealii::ParameterHandler &prm,
+                                           const std::string & /*filename*/)
+  {
+    prm.enter_subsection("Loading");
+    confining_pressure = prm.get_double("Confining pressure");
+    gravity            = prm.get_double("Gravity");
+    pressure_floor     = prm.get_double("Pressure floor");
+    prm.leave_subsection();
+  }
+
+  void BoundaryParameters::declare_parameters(dealii::ParameterHandler &prm)
+  {
+    prm.enter_subsection("Boundary conditions");
+    prm.declare_entry("Inner wall angular velocity", "1", Double(),
+                      "Angular velocity of the rough inner cylinder [rad/s].");
+    prm.declare_entry("Outer wall angular velocity", "0", Double(),
+                      "Angular velocity of the rough outer cylinder [rad/s].");
+    prm.declare_entry("Bottom wall velocity", "0", Double(),
+                      "Plane shear: velocity v_x of the rough bottom wall "
+                      "[m/s].");
+    prm.declare_entry("Top wall velocity", "1e-3", Double(),
+                      "Plane shear: velocity v_x of the rough top plate [m/s].");
+    prm.declare_entry("Fluidity boundary condition", "zero flux",
+                      Selection("zero flux|prescribed"),
+                      "zero flux: n.grad g = 0 on every wall (default). "
+                      "prescribed: g = Wall fluidity on the walls where the "
+                      "velocity is prescribed.");
+    prm.declare_entry("Wall fluidity", "1", Double(),
+                      "Prescribed wall fluidity g_w [1/s], > 0.");
+    prm.leave_subsection();
+  }
+
+  void BoundaryParameters::parse_parameters(dealii::ParameterHandler &prm,
+                                            const std::string &filename)
+  {
+    prm.enter_subsection("Boundary conditions");
+    inner_wall_angular_velocity = prm.get_double("Inner wall angular velocity");
+    outer_wall_angular_velocity = prm.get_double("Outer wall angular velocity");
+    bottom_wall_velocity        = prm.get_double("Bottom wall velocity");
+    top_wall_velocity           = prm.get_double("Top wall velocity");
+    fluidity_condition = prm.get("Fluidity boundary condition") == "prescribed" ?
+                           FluidityCondition::prescribed :
+                           FluidityCondition::zero_flux;
+    wall_fluidity = prm.get_double("Wall fluidity");
+    prm.leave_subsection();
+    require(fluidity_condition == FluidityCondition::zero_flux ||
+              wall_fluidity > 0,
+            filename, "Boundary conditions/Wall fluidity", "must be > 0");
+  }
+
+  void
+  DiscretizationParameters::declare_parameters(dealii::ParameterHandler &prm)
+  {
+    prm.enter_subsection("Discretization");
+    prm.declare_entry("Degree", "3", Integer(1, 6),
+                      "Polynomial degree of the Lagrange elements for omega "
+                      "(or v_x) and log g, 1 to 6.");
+    prm.declare_entry("Number of cells", "120", Integer(1),
+                      "Cells across the gap (1D) or along r / x (2D).");
+    prm.declare_entry("Number of cells along z", "8", Integer(1),
+                      "2D only: cells along the height.");
+    prm.leave_subsection();
+  }
+
+  void DiscretizationParameters::parse_parameters(
+    dealii::ParameterHandler &prm,
+    const std::string & /*filename*/)
+  {
+    prm.enter_subsection("Discretization");
+    degree          = prm.get_integer("Degree");
+    n_cells         = prm.get_integer("Number of cells");
+    n_cells_along_z = prm.get_integer("Number of cells along z");
+    prm.leave_subsection();
+  }
+
+  void
+  NonlinearSolverParameters::declare_parameters(dealii::ParameterHandler &prm)
+  {
+    prm.enter_subsection("Nonlinear solver");
+    prm.declare_entry("Method", "newton", Selection("newton|picard"),
+                      "newton: monolithic Newton in (omega, log g) with the "
+                      "exact Jacobian and a backtracking line search. "
+                      "picard: alternate an omega solve at fixed g and a "
+                      "g step at fixed omega (baseline).");
+    prm.declare_entry("Tolerance", "1e-10", Double(0.),
+                      "Stop when the scaled residual (largest relative "
+                      "Jacobi-scaled correction over all unknowns) is below "
+                      "this [-].");
+    prm.declare_entry("Maximum iterations", "100", Integer(1),
+                      "Nonlinear iterations before the solve is declared "
+                      "not converged (Picard counts sweeps).");
+    prm.declare_entry("Line search", "true", Bool(),
+                      "Backtracking (Armijo) line search on the scaled "
+                      "residual.");
+    prm.declare_entry("Verbose", "true", Bool(),
+                      "Print the residual of every iteration.");
+    prm.leave_subsection();
+  }
+
+  void NonlinearSolverParameters::parse_parameters(
+    dealii::ParameterHandler &prm,
+    const std::string & /*filename*/)
+  {
+    prm.enter_subsection("Nonlinear solver");
+    method = prm.get("Method") == "picard" ? Method::picard : Method::newton;
+    tolerance      = prm.get_double("Tolerance");
+    max_iterations = prm.get_integer("Maximum iterations");
+    line_search    = prm.get_bool("Line search");
+    verbose        = prm.get_bool("Verbose");
+    prm.leave_subsection();
+  }
+
+  void ProblemParameters::declare_parameters(dealii::ParameterHandler &prm)
+  {
+    prm.declare_entry("Dimension", "1", Integer(1, 2),
+                      "1: radial (annulus) or vertical (plane shear) profile. "
+                      "2: meridional (r,z) plane or (x,y) plane.");
+    prm.declare_entry("Coordinate system", "axisymmetric",
+                      Selection("axisymmetric|cartesian"),
+                      "axisymmetric: unknown omega = v_theta/r, dV = r dr dz. "
+                      "cartesian: unknown v_x, dV = dx dy.");
+    GeometryParameters::declare_parameters(prm);
+    MaterialParameters::declare_parameters(prm);
+    LoadingParameters::declare_parameters(prm);
+    BoundaryParameters::declare_parameters(prm);
+    Rheology::declare_parameters(prm);
+    DiscretizationParameters::declare_parameters(prm);
+    NonlinearSolverParameters::declare_parameters(prm);
+    prm.enter_subsection("Output");
+    prm.declare_entry("Directory", "output", dealii::Patterns::DirectoryName(),
+                      "Directory for parameters.prm, profile.csv, "
+                      "summary.json (and solution.pvd in 2D). It appears only "
+                      "when the solve succeeds; an older one is replaced.");
+    prm.leave_subsection();
+  }
+
+  void ProblemParameters::parse_parameters(dealii::ParameterHandler &prm,
+                                           const std::string &filename)
+  {
+    dimension = prm.get_integer("Dimension");
+    coordinate_system = prm.get("Coordinate system") == "cartesian" ?
+                          CoordinateSystem::cartesian :
+                          CoordinateSystem::axisymmetric;
+    geometry.parse_parameters(prm, filename);
+    material.parse_parameters(prm, filename);
+    loading.parse_parameters(prm, filename);
+    boundary.parse_parameters(prm, filename);
+    rheology.parse_parameters(prm, filename);
+    discretization.parse_parameters(prm, filename);
+    solver.parse_parameters(prm, filename);
+    prm.enter_subsection("Output");
+    output_directory = prm.get("Directory");
+    prm.leave_subsection();
+
+    rheology.d     = material.grain_diameter;
+    rheology.rho_s = material.grain_density;
+
+    using Type = GeometryParameters::Type;
+    if (geometry.type == Type::annulus || geometry.type == Type::split_bottom)
+      require(coordinate_system == CoordinateSystem::axisymmetric, filename,
+              "Coordinate system",
+              "Geometry/Type = annulus or split bottom needs axisymmetric");
+    if (geometry.type == Type::plane_shear)
+      require(coordinate_system == CoordinateSystem::cartesian, filename,
+              "Coordinate system", "Geometry/Type = plane shear needs cartesian");
+    require(dimension == 2 || geometry.type == Type::annulus ||
+              geometry.type == Type::plane_shear,
+            filename, "Geometry/Type",
+            "split bottom and mesh file need Dimension = 2");
+    require(dimension == 1 || geometry.type == Type::annulus, filename,
+            "Geometry/Type",
+            "Dimension = 2 supports only the annulus in this version");
+    const double P_min =
+      std::max(loading.confining_pressure, loading.pressure_floor);
+    require(P_min > 0, filename, "Loading/Confining pressure",
+            "the pressure must be positive somewhere: set Confining pressure "
+            "or Pressure floor > 0");
+  }
+} // namespace granulo::fem

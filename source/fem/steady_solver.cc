@@ -1,0 +1,825 @@
+#include <deal.II/base/function.h>
+#include <deal.II/base/quadrature_lib.h>
+#include <deal.II/base/timer.h>
+
+#include <deal.II/dofs/dof_tools.h>
+
+#include <deal.II/fe/fe_q.h>
+#include <deal.II/fe/fe_values.h>
+#include <deal.II/fe/mapping_q1.h>
+
+#include <deal.II/grid/grid_generator.h>
+
+#include <deal.II/lac/dynamic_sparsity_pattern.h>
+#include <deal.II/lac/sparse_direct.h>
+
+#include <deal.II/numerics/data_out.h>
+#include <deal.II/numerics/vector_tools.h>
+
+#include <granulo/fem/steady_solver.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <limits>
+
+namespace granulo::fem
+{
+  using namespace dealii;
+
+  namespace
+  {
+    constexpr unsigned int omega_component = 0;
+    constexpr unsigned int h_component     = 1;
+
+    /// mu = sqrt((s |grad omega| / g)^2 + delta^2): delta keeps d mu / d grad
+    /// omega smooth where grad omega = 0 (rigid rotation); its effect on mu
+    /// is below delta^2 / (2 mu) ~ 1e-24 wherever mu matters.
+    constexpr double mu_smoothing = 1e-12;
+
+    bool finite(const Vector<double> &v)
+    {
+      for (const double x : v)
+        if (!std::isfinite(x))
+          return false;
+      return true;
+    }
+  } // namespace
+
+  template <int dim>
+  SteadySolver<dim>::SteadySolver(const ProblemParameters &parameters)
+    : params(parameters)
+  {}
+
+  template <int dim>
+  double SteadySolver<dim>::radial_weight(const Point<dim> &p) const
+  {
+    return params.coordinate_system == CoordinateSystem::axisymmetric ? p[0] :
+                                                                        1.;
+  }
+
+  template <int dim>
+  double SteadySolver<dim>::pressure(const Point<dim> &p) const
+  {
+    const auto  &L = params.loading;
+    const double H = params.geometry.height;
+    double       P = L.confining_pressure;
+    const bool   vertical_axis =
+      params.coordinate_system == CoordinateSystem::cartesian || dim == 2;
+    if (L.gravity > 0 && vertical_axis)
+      P += params.material.solid_fraction * params.material.grain_density *
+           L.gravity * (H - p[dim - 1]);
+    return std::max(P, L.pressure_floor);
+  }
+
+  template <int dim>
+  std::vector<std::pair<std::string, unsigned int>>
+  SteadySolver<dim>::walls() const
+  {
+    if (params.geometry.type == GeometryParameters::Type::plane_shear)
+      return {{"bottom", 0}, {"top", 1}};
+    return {{"inner", 0}, {"outer", 1}};
+  }
+
+  template <int dim>
+  bool SteadySolver<dim>::velocity_prescribed_on(unsigned int id) const
+  {
+    for (const auto &w : walls())
+      if (w.second == id)
+        return true;
+    return false;
+  }
+
+  template <int dim>
+  double SteadySolver<dim>::wall_velocity(unsigned int id) const
+  {
+    const auto &bc = params.boundary;
+    if (params.geometry.type == GeometryParameters::Type::plane_shear)
+      return id == 0 ? bc.bottom_wall_velocity : bc.top_wall_velocity;
+    return id == 0 ? bc.inner_wall_angular_velocity :
+                     bc.outer_wall_angular_velocity;
+  }
+
+  template <int dim>
+  void SteadySolver<dim>::make_grid()
+  {
+    const auto &g = params.geometry;
+    const auto &d = params.discretization;
+    triangulation.clear();
+    if constexpr (dim == 1)
+      {
+        const bool   planar = g.type == GeometryParameters::Type::plane_shear;
+        const double a      = planar ? 0. : g.inner_radius;
+        const double b      = planar ? g.height : g.outer_radius;
+        GridGenerator::subdivided_hyper_cube(triangulation, d.n_cells, a, b,
+                                             true);
+      }
+    else
+      {
+        GridGenerator::subdivided_hyper_rectangle(
+          triangulation, {d.n_cells, d.n_cells_along_z},
+          Point<dim>(g.inner_radius, 0.), Point<dim>(g.outer_radius, g.height),
+          true);
+      }
+  }
+
+  template <int dim>
+  void SteadySolver<dim>::setup_system()
+  {
+    const unsigned int n_components = nonlocal() ? 2 : 1;
+    fe = std::make_unique<FESystem<dim>>(FE_Q<dim>(params.discretization.degree),
+                                         n_components);
+    dof_handler.reinit(triangulation);
+    dof_handler.distribute_dofs(*fe);
+
+    const FEValuesExtractors::Scalar omega(omega_component);
+    update_constraints.clear();
+    for (const auto &w : walls())
+      {
+        DoFTools::make_zero_boundary_constraints(dof_handler, w.second,
+                                                 update_constraints,
+                                                 fe->component_mask(omega));
+        if (nonlocal() && params.boundary.fluidity_condition ==
+                            BoundaryParameters::FluidityCondition::prescribed)
+          DoFTools::make_zero_boundary_constraints(
+            dof_handler, w.second, update_constraints,
+            fe->component_mask(FEValuesExtractors::Scalar(h_component)));
+      }
+    update_constraints.close();
+
+    frozen_constraints.clear();
+    frozen_constraints.resize(n_components);
+    for (unsigned int c = 0; c < n_components; ++c)
+      {
+        frozen_constraints[c].copy_from(update_constraints);
+        const IndexSet frozen = DoFTools::extract_dofs(
+          dof_handler, fe->component_mask(FEValuesExtractors::Scalar(c)));
+        for (const auto i : frozen)
+          if (!frozen_constraints[c].is_constrained(i))
+            frozen_constraints[c].add_line(i);
+        frozen_constraints[c].close();
+      }
+
+    is_h_dof.clear();
+    if (nonlocal())
+      {
+        is_h_dof.assign(dof_handler.n_dofs(), false);
+        for (const auto i : DoFTools::extract_dofs(
+               dof_handler,
+               fe->component_mask(FEValuesExtractors::Scalar(h_component))))
+          is_h_dof[i] = true;
+      }
+
+    DynamicSparsityPattern dsp(dof_handler.n_dofs());
+    DoFTools::make_sparsity_pattern(dof_handler, dsp);
+    sparsity_pattern.copy_from(dsp);
+    system_matrix.reinit(sparsity_pattern);
+    solution.reinit(dof_handler.n_dofs());
+    residual.reinit(dof_handler.n_dofs());
+    jacobian_diagonal.reinit(dof_handler.n_dofs());
+  }
+
+  template <int dim>
+  void SteadySolver<dim>::apply_boundary_values(Vector<double> &u) const
+  {
+    const unsigned int n_components = fe->n_components();
+    for (const auto &w : walls())
+      {
+        Vector<double> values(n_components);
+        values[omega_component] = wall_velocity(w.second);
+        std::vector<bool> mask(n_components, false);
+        mask[omega_component] = true;
+        if (nonlocal() && params.boundary.fluidity_condition ==
+                            BoundaryParameters::FluidityCondition::prescribed)
+          {
+            values[h_component] = std::log(params.boundary.wall_fluidity);
+            mask[h_component]   = true;
+          }
+        std::map<types::global_dof_index, double> boundary_values;
+        VectorTools::interpolate_boundary_values(
+          dof_handler, w.second, Functions::ConstantFunction<dim>(values),
+          boundary_values, ComponentMask(mask));
+        for (const auto &bv : boundary_values)
+          u[bv.first] = bv.second;
+      }
+  }
+
+  template <int dim>
+  void SteadySolver<dim>::set_initial_guess()
+  {
+    const auto &g      = params.geometry;
+    const bool  planar = g.type == GeometryParameters::Type::plane_shear;
+    const double a     = planar ? 0. : g.inner_radius;
+    const double b     = planar ? g.height : g.outer_radius;
+    const double u_a   = wall_velocity(0);
+    const double u_b   = wall_velocity(1);
+    const unsigned int axis = planar ? dim - 1 : 0;
+
+    velocity_scale = std::max(std::abs(u_a), std::abs(u_b));
+    if (velocity_scale == 0)
+      velocity_scale = 1.;
+
+    // Shear rate of the straight profile between the walls, and the
+    // uniform fluidity that carries it with mu(I) at the mean pressure.
+    Point<dim> centre;
+    centre[axis] = 0.5 * (a + b);
+    if (dim == 2 && !planar)
+      centre[1] = 0.5 * g.height;
+    const double s_mid     = planar ? 1. : centre[0];
+    const double gamma_dot = s_mid * std::abs(u_b - u_a) / (b - a);
+    const double C         = params.rheology.inverse_time_scale(pressure(centre));
+    const double I_guess   = std::max(gamma_dot / C, 1e-8);
+    const double g_guess   = C * I_guess / params.rheology.mu_of_I(I_guess);
+
+    const unsigned int n_components = fe->n_components();
+    class InitialGuess : public Function<dim>
+    {
+    public:
+      InitialGuess(unsigned int n, unsigned int axis, double a, double b,
+                   double u_a, double u_b, double log_g)
+        : Function<dim>(n), axis(axis), a(a), b(b), u_a(u_a), u_b(u_b),
+          log_g(log_g)
+      {}
+      double value(const Point<dim> &p, const unsigned int c) const override
+      {
+        if (c == omega_component)
+          return u_a + (u_b - u_a) * (p[axis] - a) / (b - a);
+        return log_g;
+      }
+
+    private:
+      unsigned int axis;
+      double       a, b, u_a, u_b, log_g;
+    };
+    VectorTools::interpolate(dof_handler,
+                             InitialGuess(n_components, axis, a, b, u_a, u_b,
+                                          std::log(g_guess)),
+                             solution);
+    apply_boundary_values(solution);
+  }
+
+  template <int dim>
+  void SteadySolver<dim>::setup()
+  {
+    make_grid();
+    setup_system();
+    set_initial_guess();
+  }
+
+  template <int dim>
+  template <typename MatrixType>
+  void SteadySolver<dim>::assemble_system(
+    const Vector<double>            &u,
+    const AffineConstraints<double> *constraints,
+    MatrixType                      *matrix,
+    Vector<double>                  &rhs) const
+  {
+    const Rheology    &rh = params.rheology;
+    const QGauss<dim>  quadrature(fe->degree + 2);
+    FEValues<dim>      fe_values(*fe, quadrature,
+                            update_values | update_gradients |
+                              update_quadrature_points | update_JxW_values);
+    const unsigned int dofs_per_cell = fe->n_dofs_per_cell();
+    const unsigned int n_q           = quadrature.size();
+    FullMatrix<double> cell_matrix(dofs_per_cell, dofs_per_cell);
+    Vector<double>     cell_rhs(dofs_per_cell);
+    std::vector<types::global_dof_index> dof_indices(dofs_per_cell);
+
+    const FEValuesExtractors::Scalar omega(omega_component);
+    const FEValuesExtractors::Scalar h(h_component);
+    std::vector<Tensor<1, dim>>      grad_omega(n_q), grad_h(n_q);
+    std::vector<double>              h_values(n_q);
+    const double mu_cap = rh.mu_2 - rh.jop_cap * (rh.mu_2 - rh.mu_s);
+    hit_jop_cap         = false;
+
+    if (matrix)
+      *matrix = 0;
+    rhs = 0;
+
+    for (const auto &cell : dof_handler.active_cell_iterators())
+      {
+        fe_values.reinit(cell);
+        cell->get_dof_indices(dof_indices);
+        cell_matrix = 0;
+        cell_rhs    = 0;
+        fe_values[omega].get_function_gradients(u, grad_omega);
+        if (nonlocal())
+          {
+            fe_values[h].get_function_values(u, h_values);
+            fe_values[h].get_function_gradients(u, grad_h);
+          }
+
+        for (unsigned int q = 0; q < n_q; ++q)
+          {
+            const Point<dim> &x  = fe_values.quadrature_point(q);
+            const double      s  = radial_weight(x);
+            const double      dV = fe_values.JxW(q) * s;
+            const double      P  = pressure(x);
+            const double      s2 = s * s;
+
+            if (!nonlocal())
+              {
+                const double norm_grad = grad_omega[q].norm();
+                const double gamma_dot = s * norm_grad;
+                const auto   eta       = rh.local_viscosity(gamma_dot, P);
+                const Tensor<1, dim> dgamma_dgrad =
+                  norm_grad > 0 ? s * grad_omega[q] / norm_grad :
+                                  Tensor<1, dim>();
+                for (unsigned int i = 0; i < dofs_per_cell; ++i)
+                  {
+                    const Tensor<1, dim> grad_w =
+                      fe_values[omega].gradient(i, q);
+                    const double flux_w = grad_omega[q] * grad_w;
+                    cell_rhs(i) += eta.value * s2 * flux_w * dV;
+                    if (matrix)
+                      for (unsigned int j = 0; j < dofs_per_cell; ++j)
+                        {
+                          const Tensor<1, dim> grad_phi =
+                            fe_values[omega].gradient(j, q);
+                          cell_matrix(i, j) +=
+                            (eta.value * s2 * (grad_phi * grad_w) +
+                             eta.derivative * s2 * flux_w *
+                               (dgamma_dgrad * grad_phi)) *
+                            dV;
+                        }
+                  }
+                continue;
+              }
+
+            const double g     = std::exp(h_values[q]);
+            const double inv_g = 1. / g;
+            const double a     = s * grad_omega[q].norm() * inv_g;
+            const double mu    = std::sqrt(a * a + mu_smoothing * mu_smoothing);
+            const Tensor<1, dim> dmu_dgrad = (s2 * inv_g * inv_g / mu) *
+                                             grad_omega[q];
+            const double dmu_dh = -a * a / mu;
+            if (rh.law == Rheology::Law::jop && mu > mu_cap)
+              hit_jop_cap = true;
+
+            const auto   G     = rh.local_fluidity(mu, P);
+            const auto   K     = rh.inverse_xi_squared(mu);
+            const double viscosity = P * inv_g * s2;
+            // d/dmu of (g - G) K at fixed g
+            const double dsource_dmu = -G.derivative * K.value +
+                                       (g - G.value) * K.derivative;
+
+            for (unsigned int i = 0; i < dofs_per_cell; ++i)
+              {
+                const unsigned int ci = fe->system_to_component_index(i).first;
+                if (ci == omega_component)
+                  {
+                    const Tensor<1, dim> grad_w = fe_values[omega].gradient(i, q);
+                    const double         flux_w = grad_omega[q] * grad_w;
+                    cell_rhs(i) += viscosity * flux_w * dV;
+                    if (matrix)
+                      for (unsigned int j = 0; j < dofs_per_cell; ++j)
+                        {
+                          const unsigned int cj =
+                            fe->system_to_component_index(j).first;
+                          if (cj == omega_component)
+                            cell_matrix(i, j) +=
+                              viscosity *
+                              (fe_values[omega].gradient(j, q) * grad_w) * dV;
+                          else
+                            cell_matrix(i, j) += -viscosity * flux_w *
+                                                 fe_values[h].value(j, q) * dV;
+                        }
+                  }
+                else
+                  {
+                    const double         psi      = fe_values[h].value(i, q);
+                    const Tensor<1, dim> grad_psi = fe_values[h].gradient(i, q);
+                    const double         flux_psi = grad_h[q] * grad_psi;
+                    cell_rhs(i) +=
+                      (g * flux_psi + (g - G.value) * K.value * psi) * dV;
+                    if (matrix)
+                      for (unsigned int j = 0; j < dofs_per_cell; ++j)
+                        {
+                          const unsigned int cj =
+                            fe->system_to_component_index(j).first;
+                          if (cj == h_component)
+                            {
+                              const double phi = fe_values[h].value(j, q);
+                              cell_matrix(i, j) +=
+                                (g * phi * flux_psi +
+                                 g * (fe_values[h].gradient(j, q) * grad_psi) +
+                                 (g * phi * K.value +
+                                  dsource_dmu * dmu_dh * phi) *
+                                   psi) *
+                                dV;
+                            }
+                          else
+                            cell_matrix(i, j) +=
+                              dsource_dmu *
+                              (dmu_dgrad * fe_values[omega].gradient(j, q)) *
+                              psi * dV;
+                        }
+                  }
+              }
+          }
+
+        if (constraints)
+          {
+            if (matrix)
+              constraints->distribute_local_to_global(cell_matrix, cell_rhs,
+                                                      dof_indices, *matrix,
+                                                      rhs);
+            else
+              constraints->distribute_local_to_global(cell_rhs, dof_indices,
+                                                      rhs);
+          }
+        else
+          {
+            for (unsigned int i = 0; i < dofs_per_cell; ++i)
+              {
+                rhs(dof_indices[i]) += cell_rhs(i);
+                if (matrix)
+                  for (unsigned int j = 0; j < dofs_per_cell; ++j)
+                    matrix->add(dof_indices[i], dof_indices[j],
+                                cell_matrix(i, j));
+              }
+          }
+      }
+  }
+
+  template <int dim>
+  void SteadySolver<dim>::assemble(bool with_jacobian)
+  {
+    assemble_system(solution, &update_constraints,
+                    with_jacobian ? &system_matrix : nullptr, residual);
+    if (with_jacobian)
+      for (unsigned int i = 0; i < solution.size(); ++i)
+        jacobian_diagonal[i] = system_matrix.diag_element(i);
+  }
+
+  template <int dim>
+  Vector<double> SteadySolver<dim>::unconstrained_residual() const
+  {
+    Vector<double> R(dof_handler.n_dofs());
+    assemble_system<SparseMatrix<double>>(solution, nullptr, nullptr, R);
+    return R;
+  }
+
+  template <int dim>
+  void
+  SteadySolver<dim>::unconstrained_jacobian(SparseMatrix<double> &J) const
+  {
+    J.reinit(sparsity_pattern);
+    Vector<double> R(dof_handler.n_dofs());
+    assemble_system(solution, nullptr, &J, R);
+  }
+
+  template <int dim>
+  double SteadySolver<dim>::scaled_residual_norm(const Vector<double> &R,
+                                                 const Vector<double> &u) const
+  {
+    // Each residual entry divided by its Jacobian diagonal is the size of
+    // the Jacobi correction of that unknown; for omega it is taken relative
+    // to the local value, so that creeping tails are converged in relative
+    // terms (floor 1e-14 of the wall speed), for h = ln g it is already
+    // relative.
+    double norm = 0;
+    for (unsigned int i = 0; i < R.size(); ++i)
+      {
+        if (R[i] == 0)
+          continue;
+        const double D = std::abs(jacobian_diagonal[i]);
+        if (!std::isfinite(R[i]) || D == 0)
+          return std::numeric_limits<double>::infinity();
+        double scale = 1.;
+        if (!is_h_dof.empty() && !is_h_dof[i])
+          scale = std::max(std::abs(u[i]), 1e-14 * velocity_scale);
+        norm = std::max(norm, std::abs(R[i]) / (D * scale));
+      }
+    return norm;
+  }
+
+  template <int dim>
+  double SteadySolver<dim>::newton_step(int frozen_component, double &norm)
+  {
+    const AffineConstraints<double> &constraints =
+      frozen_component < 0 ? update_constraints :
+                             frozen_constraints[frozen_component];
+    assemble_system(solution, &constraints, &system_matrix, residual);
+    for (unsigned int i = 0; i < solution.size(); ++i)
+      if (!constraints.is_constrained(i))
+        jacobian_diagonal[i] = system_matrix.diag_element(i);
+
+    SparseDirectUMFPACK direct;
+    direct.initialize(system_matrix);
+    Vector<double> delta(solution.size());
+    direct.vmult(delta, residual);
+    constraints.distribute(delta);
+
+    const double   norm0 = scaled_residual_norm(residual, solution);
+    Vector<double> trial(solution.size()), R_trial(solution.size());
+    double         best_alpha = 1., best_norm = std::numeric_limits<double>::infinity();
+    double         alpha = 1.;
+    for (unsigned int k = 0; k < 30; ++k, alpha *= 0.5)
+      {
+        trial = solution;
+        trial.add(-alpha, delta);
+        if (!finite(trial))
+          continue;
+        assemble_system<SparseMatrix<double>>(trial, &constraints, nullptr,
+                                              R_trial);
+        const double n = scaled_residual_norm(R_trial, trial);
+        if (n < best_norm)
+          {
+            best_norm  = n;
+            best_alpha = alpha;
+          }
+        if (!params.solver.line_search || n <= (1. - 1e-4 * alpha) * norm0)
+          break;
+      }
+    solution.add(-best_alpha, delta);
+    norm = best_norm;
+    return best_alpha;
+  }
+
+  template <int dim>
+  SolveReport SteadySolver<dim>::solve_newton()
+  {
+    SolveReport report;
+    const auto &sp = params.solver;
+    assemble(true);
+    double norm = scaled_residual_norm(residual, solution);
+    report.residual_history.push_back(norm);
+    if (sp.verbose)
+      std::cout << "  Newton iteration  0: residual " << std::scientific
+                << std::setprecision(3) << norm << std::endl;
+    for (unsigned int it = 1; it <= sp.max_iterations && !(norm < sp.tolerance);
+         ++it)
+      {
+        const double alpha = newton_step(-1, norm);
+        report.residual_history.push_back(norm);
+        report.step_lengths.push_back(alpha);
+        report.iterations = it;
+        if (sp.verbose)
+          std::cout << "  Newton iteration " << std::setw(2) << it
+                    << ": residual " << std::scientific << std::setprecision(3)
+                    << norm << "  step " << std::defaultfloat << alpha
+                    << std::endl;
+      }
+    report.converged = norm < sp.tolerance;
+    if (!report.converged)
+      report.failure_reason =
+        "Newton did not reach the tolerance " + std::to_string(sp.tolerance) +
+        " in " + std::to_string(sp.max_iterations) +
+        " iterations (last residual " + std::to_string(norm) + ")";
+    return report;
+  }
+
+  template <int dim>
+  SolveReport SteadySolver<dim>::solve_picard()
+  {
+    SolveReport report;
+    const auto &sp = params.solver;
+    assemble(true);
+    double norm = scaled_residual_norm(residual, solution);
+    report.residual_history.push_back(norm);
+    for (unsigned int it = 1; it <= sp.max_iterations && !(norm < sp.tolerance);
+         ++it)
+      {
+        double inner;
+        newton_step(h_component, inner);     // omega at fixed g
+        newton_step(omega_component, inner); // g at fixed omega
+        assemble_system<SparseMatrix<double>>(solution, &update_constraints,
+                                              nullptr, residual);
+        norm = scaled_residual_norm(residual, solution);
+        report.residual_history.push_back(norm);
+        report.iterations = it;
+        if (sp.verbose && (it < 10 || it % 50 == 0))
+          std::cout << "  Picard sweep " << std::setw(4) << it << ": residual "
+                    << std::scientific << std::setprecision(3) << norm
+                    << std::endl;
+      }
+    report.converged = norm < sp.tolerance;
+    if (!report.converged)
+      report.failure_reason =
+        "Picard did not reach the tolerance " + std::to_string(sp.tolerance) +
+        " in " + std::to_string(sp.max_iterations) +
+        " sweeps (last residual " + std::to_string(norm) + ")";
+    return report;
+  }
+
+  template <int dim>
+  SolveReport SteadySolver<dim>::solve_local()
+  {
+    // Continuation on the yield-stress regularisation: each stage starts
+    // from the previous, much smoother, solution.
+    const double target = params.rheology.local_regularisation;
+    std::vector<double> stages;
+    for (double I_reg = 1e-2; I_reg > target * 1.0001; I_reg *= 0.1)
+      stages.push_back(I_reg);
+    stages.push_back(target);
+
+    SolveReport total;
+    for (const double I_reg : stages)
+      {
+        params.rheology.local_regularisation = I_reg;
+        if (params.solver.verbose)
+          std::cout << "  local model, regularisation I_reg = "
+                    << std::defaultfloat << I_reg << std::endl;
+        SolveReport stage = solve_newton();
+        total.iterations += stage.iterations;
+        total.residual_history.insert(total.residual_history.end(),
+                                      stage.residual_history.begin(),
+                                      stage.residual_history.end());
+        total.step_lengths.insert(total.step_lengths.end(),
+                                  stage.step_lengths.begin(),
+                                  stage.step_lengths.end());
+        total.continuation_stages.push_back(I_reg);
+        if (!stage.converged)
+          {
+            total.failure_reason = stage.failure_reason +
+                                   " at regularisation I_reg = " +
+                                   std::to_string(I_reg);
+            return total;
+          }
+      }
+    total.converged = true;
+    return total;
+  }
+
+  template <int dim>
+  SolveReport SteadySolver<dim>::solve()
+  {
+    Timer timer;
+    SolveReport report;
+    if (!nonlocal())
+      report = solve_local();
+    else if (params.solver.method == NonlinearSolverParameters::Method::picard)
+      report = solve_picard();
+    else
+      report = solve_newton();
+    if (report.converged && hit_jop_cap)
+      {
+        report.converged = false;
+        report.failure_reason =
+          "the stress ratio reached the Jop cap just below mu_2: the imposed "
+          "wall speed needs mu >= mu_2 (reduce the speed or raise mu_2)";
+      }
+    report.wall_time_s = timer.wall_time();
+    return report;
+  }
+
+  template <int dim>
+  std::map<std::string, double> SteadySolver<dim>::wall_loads() const
+  {
+    const Vector<double> R = unconstrained_residual();
+    const FEValuesExtractors::Scalar omega(omega_component);
+    const double factor =
+      params.coordinate_system == CoordinateSystem::axisymmetric ? 2. * M_PI :
+                                                                   1.;
+    std::map<std::string, double> loads;
+    for (const auto &w : walls())
+      {
+        const IndexSet wall_dofs = DoFTools::extract_boundary_dofs(
+          dof_handler, fe->component_mask(omega), {types::boundary_id(w.second)});
+        double sum = 0;
+        for (const auto i : wall_dofs)
+          sum += R[i];
+        loads[w.first] = factor * sum;
+      }
+    return loads;
+  }
+
+  namespace
+  {
+    template <int dim>
+    PointValues derive(const ProblemParameters &p,
+                       const Point<dim>        &x,
+                       const double             s,
+                       const double             P,
+                       const double             omega,
+                       const Tensor<1, dim>    &grad_omega,
+                       const double             h,
+                       const bool               nonlocal)
+    {
+      const Rheology &rh = p.rheology;
+      PointValues     v;
+      v.coordinate = x[0];
+      v.omega      = omega;
+      v.velocity   = s * omega;
+      v.P          = P;
+      v.gamma_dot  = s * grad_omega.norm();
+      v.I          = v.gamma_dot / rh.inverse_time_scale(P);
+      if (nonlocal)
+        {
+          v.g  = std::exp(h);
+          v.mu = v.gamma_dot / v.g;
+        }
+      else
+        {
+          v.mu = rh.local_viscosity(v.gamma_dot, P).value * v.gamma_dot / P;
+          v.g  = v.mu > 0 ? v.gamma_dot / v.mu : 0.;
+        }
+      v.phi = rh.packing_fraction(v.I);
+      return v;
+    }
+  } // namespace
+
+  template <int dim>
+  PointValues SteadySolver<dim>::point_values(const Point<dim> &p) const
+  {
+    const MappingQ1<dim> mapping;
+    Vector<double>       values(fe->n_components());
+    VectorTools::point_value(mapping, dof_handler, solution, p, values);
+    std::vector<Tensor<1, dim>> gradients(fe->n_components());
+    VectorTools::point_gradient(mapping, dof_handler, solution, p, gradients);
+    return derive<dim>(params, p, radial_weight(p), pressure(p),
+                       values[omega_component], gradients[omega_component],
+                       nonlocal() ? values[h_component] : 0., nonlocal());
+  }
+
+  template <int dim>
+  std::vector<PointValues> SteadySolver<dim>::profile() const
+  {
+    std::vector<std::pair<double, PointValues>> samples;
+    const unsigned int p = fe->degree;
+    const FEValuesExtractors::Scalar omega(omega_component);
+    const FEValuesExtractors::Scalar h(h_component);
+
+    auto collect = [&](auto &fe_values, unsigned int n) {
+      std::vector<double>         omega_values(n), h_values(n, 0.);
+      std::vector<Tensor<1, dim>> grad_omega(n);
+      fe_values[omega].get_function_values(solution, omega_values);
+      fe_values[omega].get_function_gradients(solution, grad_omega);
+      if (nonlocal())
+        fe_values[h].get_function_values(solution, h_values);
+      for (unsigned int q = 0; q < n; ++q)
+        {
+          const Point<dim> &x = fe_values.quadrature_point(q);
+          PointValues       v = derive<dim>(params, x, radial_weight(x),
+                                      pressure(x), omega_values[q],
+                                      grad_omega[q], h_values[q], nonlocal());
+          samples.emplace_back(x[0], v);
+        }
+    };
+
+    if constexpr (dim == 1)
+      {
+        const QIterated<dim> points(QTrapezoid<1>(), p);
+        FEValues<dim>        fe_values(*fe, points,
+                                update_values | update_gradients |
+                                  update_quadrature_points);
+        for (const auto &cell : dof_handler.active_cell_iterators())
+          {
+            fe_values.reinit(cell);
+            collect(fe_values, points.size());
+          }
+      }
+    else
+      {
+        const QIterated<dim - 1> points(QTrapezoid<1>(), p);
+        FEFaceValues<dim>        fe_values(*fe, points,
+                                    update_values | update_gradients |
+                                      update_quadrature_points);
+        for (const auto &cell : dof_handler.active_cell_iterators())
+          for (const auto f : cell->face_indices())
+            if (cell->face(f)->at_boundary() && cell->face(f)->boundary_id() == 3)
+              {
+                fe_values.reinit(cell, f);
+                collect(fe_values, points.size());
+              }
+      }
+
+    // Order along the coordinate and drop the duplicates at shared vertices
+    // (gradients there are one-sided; the first one is kept).
+    std::stable_sort(samples.begin(), samples.end(),
+                     [](const auto &a, const auto &b) { return a.first < b.first; });
+    std::vector<PointValues> result;
+    const double             length = samples.back().first - samples.front().first;
+    for (const auto &s : samples)
+      if (result.empty() ||
+          s.first - result.back().coordinate > 1e-12 * length)
+        result.push_back(s.second);
+    return result;
+  }
+
+  template <int dim>
+  void SteadySolver<dim>::write_vtu(const std::string &directory) const
+  {
+    DataOut<dim> data_out;
+    data_out.attach_dof_handler(dof_handler);
+    std::vector<std::string> names = {params.coordinate_system ==
+                                          CoordinateSystem::axisymmetric ?
+                                        "omega" :
+                                        "v_x"};
+    if (nonlocal())
+      names.push_back("log_g");
+    data_out.add_data_vector(solution, names);
+    data_out.build_patches(fe->degree);
+    const std::string vtu = "solution.vtu";
+    std::ofstream     out(directory + "/" + vtu);
+    data_out.write_vtu(out);
+    std::ofstream pvd(directory + "/solution.pvd");
+    DataOutBase::write_pvd_record(pvd, {{0., vtu}});
+  }
+
+  template class SteadySolver<1>;
+  template class SteadySolver<2>;
+} // namespace granulo::fem
