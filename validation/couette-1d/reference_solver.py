@@ -36,7 +36,7 @@ when it is 1e-100.  omega follows from two quadratures of g|mu|/r, one
 backward from R_out (u = |omega - Omega_out|, u(R_out) = 0, relative accuracy
 in the tail) and one forward from R_in (J = |omega - Omega_in|); each sample
 uses whichever of Omega_out + s u and Omega_in - s J has no cancellation.
-All integrations: scipy DOP853, rtol 1e-13, every interval split at R_c
+All integrations: scipy DOP853, rtol 3e-14, every interval split at R_c
 (kink of g_loc and |mu - mu_s|), dense output chained between the passes.
 |mu_w| is the root of ln J(R_out; mu_w) = ln|Omega_in - Omega_out|, found by
 Brent's method on x = ln(mu_w - mu_s) (linear) or on the logit
@@ -44,7 +44,7 @@ x = ln((mu_w - mu_s)/(mu_2 - mu_w)) (Jop), iterated to double precision;
 mu_w - mu_s and mu_2 - mu_w are carried separately so that nothing cancels.
 
 Self-checks: (1) the whole solve (root finding included) repeated with
-rtol 1e-11; (2) an independent discretisation: scipy solve_bvp (4th-order
+rtol 1e-12; (2) an independent discretisation: scipy solve_bvp (4th-order
 Lobatto collocation) of the transformed nonlinear BVP in
 (ln g, g'/g, u/g, J) at the reference mu_w, mesh node at R_c.  The maximum
 relative difference in v_theta over the points with |v_theta|/v_wall >= 1e-10
@@ -69,6 +69,8 @@ from scipy.optimize import brentq
 HERE = os.path.dirname(os.path.abspath(__file__))
 REFDIR = os.path.join(HERE, "reference")
 TINY = 1e-300  # "atol" for variables controlled purely relatively
+RTOL = 3e-14   # reference tolerance (DOP853; scipy floor is 100 eps = 2.2e-14)
+RTOL_CHECK = 1e-12
 
 
 @dataclasses.dataclass
@@ -221,7 +223,7 @@ class FixedMuSolution:
     """Solution of the linear fluidity problem and omega quadratures for a fixed
     |mu_w|.  full=False stops after the forward pass (enough for root finding)."""
 
-    def __init__(self, p: Params, eps, delta=None, rtol=1e-13, full=True):
+    def __init__(self, p: Params, eps, delta=None, rtol=RTOL, full=True):
         self.p = p
         self.m = m = Model(p, eps, delta)
         self.rtol = rtol
@@ -348,7 +350,7 @@ def _from_x(p: Params, x):
     return D * e / (1.0 + e), D / (1.0 + e)
 
 
-def solve_case(p: Params, rtol=1e-13, verbose=False):
+def solve_case(p: Params, rtol=RTOL, verbose=False):
     """Find |mu_w| from |Omega_in - Omega_out| and return a FixedMuSolution."""
     p.validate()
     target = math.log(abs(p.Omega_in - p.Omega_out))
@@ -384,6 +386,25 @@ def solve_case(p: Params, rtol=1e-13, verbose=False):
     return sol
 
 
+def local_mu_w(p: Params):
+    """Local-law (A -> 0) wall stress ratio, DESIGN section 3.1 closed form
+    (linear law): |dOmega| = (C/b)[(mu_w - mu_s)/2 - (mu_s/2) ln(mu_w/mu_s)]
+    if R_c <= R_out.  Returned for context only (NGF tends to it as A -> 0)."""
+    if p.law != "linear":
+        return float("nan")
+    C = math.sqrt(p.P / p.rho_s) / p.d
+    dOm = abs(p.Omega_in - p.Omega_out)
+
+    def f(x):  # x = ln(mu_w/mu_s - 1)
+        e = math.exp(x)
+        return (C / p.b) * 0.5 * p.mu_s * (e - math.log1p(e)) - dOm
+    x = brentq(f, -60.0, 10.0, xtol=1e-300, rtol=4 * np.finfo(float).eps)
+    m = p.mu_s * (1.0 + math.exp(x))
+    if p.R_in * math.sqrt(m / p.mu_s) > p.R_out:
+        return float("nan")  # yield radius beyond the outer wall: other formula
+    return m
+
+
 # ----------------------------------------------------------------------------
 # independent check: collocation (solve_bvp) on the transformed problem
 # ----------------------------------------------------------------------------
@@ -391,7 +412,9 @@ def bvp_check(sol: FixedMuSolution, r_nodes, tol=1e-10, max_nodes=300000):
     """Independent discretisation (collocation) at the reference |mu_w|.
 
     Unknowns, with l = A d and x = (r - R_in)/l (everything O(1)):
-       L = ln g, qt = l g'/g, w = u/g, zt = J/|dOmega|,
+       L = ln(g/g0), qt = l g'/g, w = u/g, zt = J/|dOmega|,
+    (g0 = a constant, the Riccati g(R_in), only to keep |L| small near the
+    wall: rounding of L limits the attainable collocation residual),
        L_x = qt,  qt_x = l^2 k^2 (1 - g_loc e^-L) - qt^2 - l qt / r,
        w_x = -l mu / r - qt w,   zt_x = l e^L mu / (r |dOmega|),
        qt(R_in) = qt(R_out) = 0,  w(R_out) = 0,  zt(R_in) = 0.
@@ -401,6 +424,7 @@ def bvp_check(sol: FixedMuSolution, r_nodes, tol=1e-10, max_nodes=300000):
     p, m = sol.p, sol.m
     ell = p.A * p.d
     dOm = abs(p.Omega_in - p.Omega_out)
+    g0 = sol.g_in
 
     def fun(x, y):
         L, qt, w, zt = y
@@ -414,7 +438,7 @@ def bvp_check(sol: FixedMuSolution, r_nodes, tol=1e-10, max_nodes=300000):
             I = np.where(pos, p.I_0 * dm / m.dmu_2(r), 0.0)
         mu = m.mu(r)
         gl = m.C * I / mu
-        eL = np.exp(L)
+        eL = g0 * np.exp(L)
         return np.vstack([qt,
                           k2l2 * (1.0 - gl / eL) - qt * qt - ell * qt / r,
                           -ell * mu / r - qt * w,
@@ -435,9 +459,9 @@ def bvp_check(sol: FixedMuSolution, r_nodes, tol=1e-10, max_nodes=300000):
     zt = np.maximum(sol.LJ.vec(r, 1), 0.0) / dOm
     x = (r - p.R_in) / ell
     x[-1] = (p.R_out - p.R_in) / ell
-    y0 = np.vstack([np.log(g), qt, w, zt])
+    y0 = np.vstack([np.log(g / g0), qt, w, zt])
     res = solve_bvp(fun, bc, x, y0, tol=tol, max_nodes=max_nodes, bc_tol=1e-12)
-    res.ell, res.dOmega = ell, dOm
+    res.ell, res.dOmega, res.g0 = ell, dOm, g0
     return res
 
 
@@ -445,7 +469,7 @@ def bvp_evaluate(sol: FixedMuSolution, res, r):
     p = sol.p
     s = sol.sign()
     y = res.sol((r - p.R_in) / res.ell)
-    g = np.exp(y[0])
+    g = res.g0 * np.exp(y[0])
     u = g * y[2]
     J = y[3] * res.dOmega
     u[r == p.R_out] = 0.0
@@ -495,7 +519,7 @@ def run_case(name, p: Params, out=None, check=True, bvp=True, quiet=False):
     say = (lambda *a: None) if quiet else print
     say(f"== case {name}: law={p.law} R_in={p.R_in} R_out={p.R_out} A={p.A} "
         f"Omega_in={p.Omega_in} Omega_out={p.Omega_out}")
-    sol = solve_case(p, rtol=1e-13, verbose=not quiet)
+    sol = solve_case(p, rtol=RTOL, verbose=not quiet)
     m = sol.m
     r = sample_grid(p, m.R_c)
     ev = sol.evaluate(r)
@@ -507,6 +531,7 @@ def run_case(name, p: Params, out=None, check=True, bvp=True, quiet=False):
         info["mu_2_minus_mu_w"] = m.delta
     info["R_c"] = m.R_c
     info["R_c_minus_R_in"] = m.Rc_minus_Rin
+    info["local_law_mu_w_for_context"] = local_mu_w(p)
     info["torque_per_height"] = 2 * math.pi * p.R_in ** 2 * sol.mu_w_signed() * p.P
     info["g_R_in"] = sol.g_in
     info["g_R_out"] = math.exp(sol.L_out)
@@ -540,13 +565,13 @@ def run_case(name, p: Params, out=None, check=True, bvp=True, quiet=False):
 
     if check:
         # (1) full re-solve (incl. root finding) at a 100x looser tolerance
-        sol2 = solve_case(p, rtol=1e-11)
+        sol2 = solve_case(p, rtol=RTOL_CHECK)
         ev2 = sol2.evaluate(r)
         d1, n1 = rel_diff(ev["v_theta"], ev2["v_theta"], vw)
-        info["check_rtol1e-11_max_rel_diff"] = d1
-        info["check_rtol1e-11_mu_w_diff"] = abs(sol2.m.eps - m.eps)
-        say(f"  check 1 (DOP853 rtol 1e-11, own root): max rel diff v_theta = {d1:.3e} "
-            f"over {n1} pts; |d mu_w| = {info['check_rtol1e-11_mu_w_diff']:.2e}")
+        info["check_rtol1e-12_max_rel_diff"] = d1
+        info["check_rtol1e-12_mu_w_diff"] = abs(sol2.m.eps - m.eps)
+        say(f"  check 1 (DOP853 rtol 1e-12, own root): max rel diff v_theta = {d1:.3e} "
+            f"over {n1} pts; |d mu_w| = {info['check_rtol1e-12_mu_w_diff']:.2e}")
         checks = [d1]
         if bvp:
             tb = time.time()
@@ -582,7 +607,7 @@ def write_csv(path, name, p: Params, info, ev):
     with open(tmp, "w") as f:
         f.write(f"# granulo 1D NGF annular Couette reference solution, case {name}\n")
         f.write("# generated by validation/couette-1d/reference_solver.py "
-                "(Riccati sweep, DOP853 rtol 1e-13)\n")
+                f"(Riccati sweep, DOP853 rtol {RTOL:g})\n")
         f.write("# SI units; mu column = tau/P >= 0; mu_w signed = sign(Omega_in-Omega_out)|mu_w|;\n")
         f.write("# torque_per_height = 2 pi R_in^2 mu_w P = torque of the inner wall on the grains"
                 " (about +z, DESIGN T with outward normal of the granular domain)\n")
@@ -604,19 +629,39 @@ def write_csv(path, name, p: Params, info, ev):
     os.replace(tmp, path)
 
 
-def read_reference(path):
-    """returns (Params, info dict of floats/strings, data dict of arrays)"""
+def read_csv_table(path):
+    """CSV with optional leading '# key = value' lines and one header line.
+    Returns (meta dict of strings, data dict of float arrays)."""
     meta = {}
     with open(path) as f:
-        for line in f:
-            if not line.startswith("#"):
-                header = line.strip().split(",")
-                break
-            if "=" in line:
-                k, v = line[1:].split("=", 1)
-                meta[k.strip()] = v.strip()
-    arr = np.genfromtxt(path, delimiter=",", comments="#", names=True)
-    data = {n: np.asarray(arr[n], float) for n in arr.dtype.names}
+        lines = f.readlines()
+    i = 0
+    while i < len(lines) and (lines[i].startswith("#") or not lines[i].strip()):
+        if "=" in lines[i]:
+            k, v = lines[i][1:].split("=", 1)
+            meta[k.strip()] = v.strip()
+        i += 1
+    if i == len(lines):
+        raise ValueError(f"{path}: no header line")
+    header = [h.strip() for h in lines[i].split(",")]
+    rows = []
+    for n, line in enumerate(lines[i + 1:], start=i + 2):
+        if not line.strip() or line.startswith("#"):
+            continue
+        parts = line.split(",")
+        if len(parts) < len(header):
+            raise ValueError(f"{path}:{n}: expected {len(header)} columns")
+        try:
+            rows.append([float(x) for x in parts[:len(header)]])
+        except ValueError:
+            raise ValueError(f"{path}:{n}: not a number") from None
+    arr = np.array(rows, dtype=float).reshape(-1, len(header))
+    return meta, {h: arr[:, k] for k, h in enumerate(header)}
+
+
+def read_reference(path):
+    """returns (Params, meta dict of strings, data dict of arrays)"""
+    meta, data = read_csv_table(path)
     kw = {}
     for fld in dataclasses.fields(Params):
         if fld.name in meta:
@@ -624,7 +669,7 @@ def read_reference(path):
     return Params(**kw), meta, data
 
 
-def solution_from_reference(path, rtol=1e-13):
+def solution_from_reference(path, rtol=RTOL):
     """Re-solve the case of a reference CSV at its stored mu_w (no root
     finding) so that it can be evaluated at arbitrary r (dense output)."""
     p, meta, data = read_reference(path)
