@@ -43,7 +43,7 @@ namespace granulo::fem
                       "eps in |mu - mu_s| ~ sqrt((mu - mu_s)^2 + eps^2) inside "
                       "1/xi^2, which makes the Jacobian continuous at mu_s "
                       "[-], 0 <= eps <= 1e-3.");
-    prm.declare_entry("Jop cap", "1e-9", Double(0., 0.1),
+    prm.declare_entry("Jop cap", "1e-6", Double(0., 0.1),
                       "Jop law: I(mu) continues linearly above "
                       "mu_2 - cap (mu_2 - mu_s), so Newton iterates that "
                       "overshoot mu_2 stay finite [-]. A solution that "

@@ -24,6 +24,7 @@
 #include <iomanip>
 #include <iostream>
 #include <limits>
+#include <sstream>
 
 namespace granulo::fem
 {
@@ -38,6 +39,13 @@ namespace granulo::fem
     /// omega smooth where grad omega = 0 (rigid rotation); its effect on mu
     /// is below delta^2 / (2 mu) ~ 1e-24 wherever mu matters.
     constexpr double mu_smoothing = 1e-12;
+
+    std::string format(const double x)
+    {
+      std::ostringstream s;
+      s << std::setprecision(3) << x;
+      return s.str();
+    }
 
     bool finite(const Vector<double> &v)
     {
@@ -497,7 +505,31 @@ namespace granulo::fem
   }
 
   template <int dim>
-  double SteadySolver<dim>::newton_step(int frozen_component, double &norm)
+  double SteadySolver<dim>::scaled_residual_rms(const Vector<double> &R) const
+  {
+    // Globalisation merit: Jacobi-scaled residual with omega measured
+    // against the wall speed (absolute), so that the not yet converged
+    // tail does not dominate the early iterations.
+    double sum = 0;
+    for (unsigned int i = 0; i < R.size(); ++i)
+      {
+        if (R[i] == 0)
+          continue;
+        const double D = std::abs(jacobian_diagonal[i]);
+        if (!std::isfinite(R[i]) || D == 0)
+          return std::numeric_limits<double>::infinity();
+        const double scale =
+          (!is_h_dof.empty() && is_h_dof[i]) ? 1. : velocity_scale;
+        const double x = R[i] / (D * scale);
+        sum += x * x;
+      }
+    return std::sqrt(sum / R.size());
+  }
+
+  template <int dim>
+  double SteadySolver<dim>::newton_step(const int    frozen_component,
+                                        const double tolerance,
+                                        double      &norm)
   {
     const AffineConstraints<double> &constraints =
       frozen_component < 0 ? update_constraints :
@@ -506,69 +538,183 @@ namespace granulo::fem
     for (unsigned int i = 0; i < solution.size(); ++i)
       if (!constraints.is_constrained(i))
         jacobian_diagonal[i] = system_matrix.diag_element(i);
+    norm = scaled_residual_norm(residual, solution);
+    if (norm < tolerance)
+      return 0.;
 
     SparseDirectUMFPACK direct;
-    direct.initialize(system_matrix);
+    try
+      {
+        direct.initialize(system_matrix);
+      }
+    catch (const ExceptionBase &)
+      {
+        return -1.;
+      }
     Vector<double> delta(solution.size());
     direct.vmult(delta, residual);
     constraints.distribute(delta);
 
-    const double   norm0 = scaled_residual_norm(residual, solution);
-    Vector<double> trial(solution.size()), R_trial(solution.size());
-    double         best_alpha = 1., best_norm = std::numeric_limits<double>::infinity();
-    double         alpha = 1.;
-    for (unsigned int k = 0; k < 30; ++k, alpha *= 0.5)
+    const double merit0 = scaled_residual_rms(residual);
+    // Backtracking (Armijo) on the scaled residual; if no step length gives
+    // a decrease, the one with the smallest residual is taken (a
+    // non-monotone step, which lets the iteration move the yield point
+    // across the kink of g_loc).
+    Vector<double> trial(solution.size()), R_trial(solution.size()),
+      scaled_delta(solution.size());
+    double best_alpha = 0., best_norm = std::numeric_limits<double>::infinity();
+    double alpha = 1.;
+    for (unsigned int k = 0; k < 12; ++k, alpha *= 0.5)
       {
+        scaled_delta.equ(alpha, delta);
         trial = solution;
-        trial.add(-alpha, delta);
+        trial -= scaled_delta;
         if (!finite(trial))
           continue;
         assemble_system<SparseMatrix<double>>(trial, &constraints, nullptr,
                                               R_trial);
-        const double n = scaled_residual_norm(R_trial, trial);
+        const double n = scaled_residual_rms(R_trial);
         if (n < best_norm)
           {
             best_norm  = n;
             best_alpha = alpha;
           }
-        if (!params.solver.line_search || n <= (1. - 1e-4 * alpha) * norm0)
+        if (!params.solver.line_search || n <= (1. - 1e-4 * alpha) * merit0)
           break;
       }
-    solution.add(-best_alpha, delta);
-    norm = best_norm;
+    if (best_alpha == 0.)
+      return -1.;
+    scaled_delta.equ(best_alpha, delta);
+    solution -= scaled_delta;
     return best_alpha;
   }
 
   template <int dim>
   SolveReport SteadySolver<dim>::solve_newton()
   {
-    SolveReport report;
-    const auto &sp = params.solver;
-    assemble(true);
-    double norm = scaled_residual_norm(residual, solution);
-    report.residual_history.push_back(norm);
-    if (sp.verbose)
-      std::cout << "  Newton iteration  0: residual " << std::scientific
-                << std::setprecision(3) << norm << std::endl;
-    for (unsigned int it = 1; it <= sp.max_iterations && !(norm < sp.tolerance);
-         ++it)
+    return newton_iterations(params.solver.tolerance,
+                             params.solver.max_iterations);
+  }
+
+  template <int dim>
+  SolveReport SteadySolver<dim>::solve_nonlocal_newton()
+  {
+    // Continuation in the non-local amplitude A: with a cooperativity length
+    // of the order of the gap the fluidity is smooth and close to the
+    // uniform initial guess, and each smaller A starts from the previous
+    // solution. The step in ln A adapts: it shrinks when a stage fails
+    // (the stage is restarted from the last converged solution) and grows
+    // when a stage converges quickly.
+    const double A_target = params.rheology.A;
+    const auto  &g        = params.geometry;
+    const double gap      = g.type == GeometryParameters::Type::plane_shear ?
+                              g.height :
+                              g.outer_radius - g.inner_radius;
+    double A_smooth = 0.08 * gap / params.material.grain_diameter;
+    if (A_target >= A_smooth)
+      return solve_newton();
+
+    SolveReport    total;
+    double         log_span = std::log(A_smooth / A_target);
+    unsigned int   smoother_starts = 0;
+    const Vector<double> initial_guess = solution;
+    double         t = 0., dt = 0.25;
+    Vector<double> last_converged;
+    bool           first = true;
+    while (true)
       {
-        const double alpha = newton_step(-1, norm);
+        const double t_next = first ? 0. : std::min(1., t + dt);
+        params.rheology.A   = A_smooth * std::exp(-log_span * t_next);
+        const bool final    = t_next >= 1.;
+        if (params.solver.verbose)
+          std::cout << "  continuation: A = " << std::defaultfloat
+                    << std::setprecision(4) << params.rheology.A << std::endl;
+        last_converged = solution;
+        SolveReport stage =
+          newton_iterations(final ? params.solver.tolerance : 1e-6,
+                            final ? params.solver.max_iterations : 30);
+        total.iterations += stage.iterations;
+        total.residual_history.insert(total.residual_history.end(),
+                                      stage.residual_history.begin(),
+                                      stage.residual_history.end());
+        total.step_lengths.insert(total.step_lengths.end(),
+                                  stage.step_lengths.begin(),
+                                  stage.step_lengths.end());
+        if (stage.converged)
+          {
+            total.continuation_stages.push_back(params.rheology.A);
+            if (final)
+              {
+                total.converged = true;
+                return total;
+              }
+            if (!first)
+              {
+                t = t_next;
+                if (stage.iterations < 8)
+                  dt *= 1.5;
+              }
+            first = false;
+          }
+        else
+          {
+            solution = last_converged;
+            if (first && smoother_starts < 3)
+              {
+                // Start from an even smoother problem.
+                ++smoother_starts;
+                A_smooth *= 4.;
+                log_span = std::log(A_smooth / A_target);
+                solution = initial_guess;
+                continue;
+              }
+            dt *= 0.5;
+            if (first || dt < 1e-3 || total.iterations > 50 * params.solver.max_iterations)
+              {
+                params.rheology.A     = A_target;
+                total.failure_reason  = stage.failure_reason + " (continuation in "
+                                       "Nonlocal amplitude stalled at A = " +
+                                       format(A_smooth * std::exp(-log_span * t)) + ")";
+                return total;
+              }
+          }
+      }
+  }
+
+  template <int dim>
+  SolveReport SteadySolver<dim>::newton_iterations(const double       tolerance,
+                                                   const unsigned int max_iterations)
+  {
+    SolveReport report;
+    NonlinearSolverParameters sp = params.solver;
+    sp.tolerance      = tolerance;
+    sp.max_iterations = max_iterations;
+    double norm = 0;
+    for (unsigned int it = 0;; ++it)
+      {
+        const double alpha =
+          newton_step(-1, it < sp.max_iterations ? sp.tolerance : 1e300, norm);
         report.residual_history.push_back(norm);
-        report.step_lengths.push_back(alpha);
-        report.iterations = it;
         if (sp.verbose)
-          std::cout << "  Newton iteration " << std::setw(2) << it
-                    << ": residual " << std::scientific << std::setprecision(3)
-                    << norm << "  step " << std::defaultfloat << alpha
-                    << std::endl;
+          {
+            std::cout << "  Newton iteration " << std::setw(2) << it
+                      << ": residual " << std::scientific
+                      << std::setprecision(3) << norm;
+            if (alpha > 0)
+              std::cout << "  step " << std::defaultfloat << alpha;
+            std::cout << std::endl;
+          }
+        if (alpha <= 0)
+          break;
+        report.step_lengths.push_back(alpha);
+        report.iterations = it + 1;
       }
     report.converged = norm < sp.tolerance;
     if (!report.converged)
       report.failure_reason =
-        "Newton did not reach the tolerance " + std::to_string(sp.tolerance) +
+        "Newton did not reach the tolerance " + format(sp.tolerance) +
         " in " + std::to_string(sp.max_iterations) +
-        " iterations (last residual " + std::to_string(norm) + ")";
+        " iterations (last residual " + format(norm) + ")";
     return report;
   }
 
@@ -584,8 +730,8 @@ namespace granulo::fem
          ++it)
       {
         double inner;
-        newton_step(h_component, inner);     // omega at fixed g
-        newton_step(omega_component, inner); // g at fixed omega
+        newton_step(h_component, 0., inner);     // omega at fixed g
+        newton_step(omega_component, 0., inner); // g at fixed omega
         assemble_system<SparseMatrix<double>>(solution, &update_constraints,
                                               nullptr, residual);
         norm = scaled_residual_norm(residual, solution);
@@ -599,9 +745,9 @@ namespace granulo::fem
     report.converged = norm < sp.tolerance;
     if (!report.converged)
       report.failure_reason =
-        "Picard did not reach the tolerance " + std::to_string(sp.tolerance) +
+        "Picard did not reach the tolerance " + format(sp.tolerance) +
         " in " + std::to_string(sp.max_iterations) +
-        " sweeps (last residual " + std::to_string(norm) + ")";
+        " sweeps (last residual " + format(norm) + ")";
     return report;
   }
 
@@ -654,7 +800,7 @@ namespace granulo::fem
     else if (params.solver.method == NonlinearSolverParameters::Method::picard)
       report = solve_picard();
     else
-      report = solve_newton();
+      report = solve_nonlocal_newton();
     if (report.converged && hit_jop_cap)
       {
         report.converged = false;

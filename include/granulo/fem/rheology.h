@@ -55,7 +55,7 @@ namespace granulo::fem
     double phi_max = 0.595;
     double phi_min = 0.557;
     double stress_ratio_smoothing = 1e-9;
-    double jop_cap                = 1e-9;
+    double jop_cap                = 1e-6;
     /// Local model only: inertial number below which the yield stress is
     /// regularised (stress ratio mu(I) I / sqrt(I^2 + I_reg^2)).
     double local_regularisation = 1e-8;

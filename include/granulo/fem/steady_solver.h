@@ -133,10 +133,16 @@ namespace granulo::fem
     /// Tolerance parameter.
     double scaled_residual_norm(const dealii::Vector<double> &R,
                                 const dealii::Vector<double> &u) const;
-    /// One Newton step with backtracking; @p frozen_component >= 0 keeps
-    /// that component fixed (Picard half-steps). Returns the step length.
-    double newton_step(int frozen_component, double &norm);
+    /// Root mean square of the Jacobi-scaled residual, omega relative to
+    /// the wall speed: the merit function of the globalisation.
+    double scaled_residual_rms(const dealii::Vector<double> &R) const;
+    /// One damped Newton step; @p frozen_component >= 0 keeps
+    /// that component fixed (Picard half-steps). Returns the step length, 0 if the
+    /// residual is already below @p tolerance, -1 on failure.
+    double newton_step(int frozen_component, double tolerance, double &norm);
     SolveReport solve_newton();
+    SolveReport solve_nonlocal_newton();
+    SolveReport newton_iterations(double tolerance, unsigned int max_iterations);
     SolveReport solve_picard();
     SolveReport solve_local();
 

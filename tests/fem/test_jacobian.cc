@@ -1,0 +1,88 @@
+// The assembled Jacobian against a central finite-difference Jacobian of
+// the residual, at a non-trivial state (initial guess perturbed smoothly).
+
+#include <deal.II/lac/sparse_matrix.h>
+
+#include <granulo/fem/steady_solver.h>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+using namespace granulo::fem;
+
+namespace
+{
+  double fd_mismatch(ProblemParameters p)
+  {
+    SteadySolver<1> solver(p);
+    solver.setup();
+    auto &u = solver.solution_vector();
+    for (unsigned int i = 0; i < u.size(); ++i)
+      u[i] += 0.05 * std::sin(0.37 * i) * (std::abs(u[i]) + 0.1);
+
+    dealii::SparseMatrix<double> J;
+    solver.unconstrained_jacobian(J);
+    double max_error = 0, max_entry = 0;
+    for (unsigned int j = 0; j < u.size(); ++j)
+      {
+        const double h  = 1e-6 * (std::abs(u[j]) + 1e-3);
+        const double u0 = u[j];
+        u[j]            = u0 + h;
+        const auto Rp   = solver.unconstrained_residual();
+        u[j]            = u0 - h;
+        const auto Rm   = solver.unconstrained_residual();
+        u[j]            = u0;
+        for (unsigned int i = 0; i < u.size(); ++i)
+          {
+            const double fd = (Rp[i] - Rm[i]) / (2 * h);
+            const double an = J.el(i, j);
+            max_error       = std::max(max_error, std::abs(fd - an));
+            max_entry       = std::max(max_entry, std::abs(an));
+          }
+      }
+    return max_error / max_entry;
+  }
+
+  ProblemParameters small_couette()
+  {
+    ProblemParameters p;
+    p.discretization.n_cells = 6;
+    p.discretization.degree  = 2;
+    p.solver.verbose         = false;
+    p.rheology.d             = p.material.grain_diameter;
+    p.rheology.rho_s         = p.material.grain_density;
+    return p;
+  }
+} // namespace
+
+TEST(Jacobian, NonlocalLinearLawMatchesFiniteDifferences)
+{
+  EXPECT_LT(fd_mismatch(small_couette()), 1e-6);
+}
+
+TEST(Jacobian, NonlocalJopLawMatchesFiniteDifferences)
+{
+  auto p         = small_couette();
+  p.rheology.law = Rheology::Law::jop;
+  EXPECT_LT(fd_mismatch(p), 1e-6);
+}
+
+TEST(Jacobian, LocalModelMatchesFiniteDifferences)
+{
+  auto p                           = small_couette();
+  p.rheology.model                 = Rheology::Model::local;
+  p.rheology.local_regularisation  = 1e-3;
+  EXPECT_LT(fd_mismatch(p), 1e-6);
+}
+
+TEST(Jacobian, CartesianPlaneShearWithGravityMatchesFiniteDifferences)
+{
+  auto p                  = small_couette();
+  p.coordinate_system     = CoordinateSystem::cartesian;
+  p.geometry.type         = GeometryParameters::Type::plane_shear;
+  p.geometry.height       = 0.04;
+  p.loading.gravity       = 9.81;
+  p.loading.confining_pressure = 200;
+  EXPECT_LT(fd_mismatch(p), 1e-6);
+}
