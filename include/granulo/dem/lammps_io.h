@@ -1,0 +1,38 @@
+#ifndef GRANULO_DEM_LAMMPS_IO_H
+#define GRANULO_DEM_LAMMPS_IO_H
+
+#include <granulo/dem/box.h>
+#include <granulo/dem/particles.h>
+
+#include <array>
+#include <string>
+#include <vector>
+
+namespace granulo::dem
+{
+  /// Read a LAMMPS data file written with atom_style sphere (columns
+  /// id type diameter density x y z [ix iy iz]; optional Velocities section
+  /// id vx vy vz wx wy wz). Atoms of @p frozen_type become wall group 0.
+  /// Throws InputError naming the file and line on malformed input.
+  void read_lammps_data(const std::string &file, Particles &particles, Box &box,
+                        int frozen_type);
+
+  /// One frame of a LAMMPS text dump (dump custom).
+  struct DumpFrame
+  {
+    long long timestep = 0;
+    Box       box;
+    Particles particles;
+    /// Per-atom stress*volume (LAMMPS compute stress/atom, columns c_*[1-6]:
+    /// xx yy zz xy xz yz), when present; empty otherwise.
+    std::vector<std::array<double, 6>> atom_stress;
+  };
+
+  /// Read every frame of a dump with columns id type x y z vx vy vz and
+  /// radius (or diameter); omegax/y/z, fx/fy/fz and a c_*[1..6] stress are
+  /// used when present. Mass from @p density.
+  std::vector<DumpFrame> read_lammps_dump(const std::string &file, double density,
+                                          int frozen_type);
+} // namespace granulo::dem
+
+#endif

@@ -1,0 +1,23 @@
+#ifndef GRANULO_DEM_PARAMETERS_H
+#define GRANULO_DEM_PARAMETERS_H
+
+#include <granulo/dem/run_parameters.h>
+
+#include <string>
+
+namespace dealii
+{
+  class ParameterHandler;
+}
+
+namespace granulo::dem
+{
+  /// Declare every DEM entry, with unit and range in its documentation.
+  void declare_parameters(dealii::ParameterHandler &prm);
+
+  /// Read the declared entries; InputError names @p prm_file and the entry
+  /// for values that are valid for their pattern but not together.
+  RunParameters parse_parameters(dealii::ParameterHandler &prm, const std::string &prm_file);
+} // namespace granulo::dem
+
+#endif

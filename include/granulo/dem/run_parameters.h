@@ -1,0 +1,99 @@
+#ifndef GRANULO_DEM_RUN_PARAMETERS_H
+#define GRANULO_DEM_RUN_PARAMETERS_H
+
+#include <granulo/dem/contact_law.h>
+#include <granulo/dem/vec3.h>
+
+#include <array>
+#include <cstdint>
+#include <string>
+
+namespace granulo::dem
+{
+  enum class SceneType
+  {
+    simple_shear,
+    plane_shear_gravity,
+    annular,
+    lammps_data,
+    lammps_dump
+  };
+
+  enum class SizeDistribution
+  {
+    mono,
+    bidisperse,
+    polydisperse
+  };
+
+  /// Everything a DEM run reads, as plain values. parameters.cc fills it
+  /// from the ParameterHandler (and documents every entry); tests build it
+  /// directly.
+  struct RunParameters
+  {
+    std::string prm_file = "<test>";
+    SceneType   scene    = SceneType::simple_shear;
+
+    // Particles
+    SizeDistribution sizes                 = SizeDistribution::bidisperse;
+    double           small_diameter        = 0.002;
+    double           large_diameter        = 0.003;
+    double           large_volume_fraction = 0.5;
+    double           density               = 2500;
+    unsigned int     n_particles           = 2000;
+    double           initial_solid_fraction = 0.3;
+    unsigned int     random_seed           = 1;
+    double           overlap_tolerance     = 0.01;
+
+    // Contact and integration
+    ContactParameters contact;
+    double            time_step               = 1e-6;
+    double            min_steps_per_contact   = 10;
+    double            skin                    = 0.1; // of the largest diameter
+    std::uint64_t     n_steps                 = 100000;
+    unsigned int      threads                 = 0;
+
+    // Loading
+    Vec3   gravity;
+    double pressure = 1e4;
+
+    // Simple shear (Lees–Edwards)
+    double box_x_diameters = 8, box_z_diameters = 8;
+    bool   impose_inertial_number = true;
+    double shear_rate             = 50;
+    double inertial_number        = 0.1;
+    double servo_gain             = 0.3;
+    double servo_max_rate         = 1.0; // in shear rates
+
+    // Plane shear between rough walls
+    double plane_x_diameters = 10, plane_z_diameters = 6, plane_gap_diameters = 15;
+    double plate_velocity = 0.1;
+
+    // Annular shear cell
+    double inner_radius = 0.02, outer_radius = 0.035, cell_height = 0.012;
+    double inner_angular_velocity = 5;
+    bool   outer_wall_servo = false;
+
+    // LAMMPS interoperability
+    std::string         data_file, dump_file;
+    int                 frozen_type = 2;
+    std::array<bool, 3> periodic{{true, true, false}};
+    int                 gradient_axis = 2, flow_axis = 0;
+
+    // Output
+    std::string   output_directory = "dem-output";
+    unsigned int  sample_interval = 100, time_series_interval = 100;
+    unsigned int  snapshot_interval = 0;
+    unsigned int  n_bins = 10, n_blocks = 10;
+    double        averaging_start = 0.5;
+    double        progress_interval = 10; // seconds of wall time
+
+    // Checkpoints
+    std::string   checkpoint_file;
+    std::uint64_t checkpoint_interval = 0;
+    bool          restart             = false;
+    std::int64_t  stop_after_step     = -1;
+  };
+} // namespace granulo::dem
+
+#endif

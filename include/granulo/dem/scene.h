@@ -1,0 +1,61 @@
+#ifndef GRANULO_DEM_SCENE_H
+#define GRANULO_DEM_SCENE_H
+
+#include <granulo/dem/run_parameters.h>
+#include <granulo/dem/simulation.h>
+
+#include <array>
+#include <utility>
+#include <vector>
+
+namespace granulo::dem
+{
+  /// Where and along which directions the profiles are binned. Components
+  /// are reported in the local basis (flow, gradient, neutral): for a slab
+  /// (x, y, z) with gradient y and flow x; for the annulus (theta, r, z).
+  struct ProfileGeometry
+  {
+    bool   cylindrical   = false;
+    int    gradient_axis = 1;
+    int    flow_axis     = 0;
+    double axis_x = 0, axis_y = 0;
+  };
+
+  /// A ready-to-run simulation and what the driver needs to measure it.
+  struct Scene
+  {
+    SceneType       type = SceneType::simple_shear;
+    Simulation      sim;
+    ProfileGeometry geometry;
+    double          mean_diameter = 0;
+    double          density       = 0;
+    int bottom_wall = -1, top_wall = -1, inner_wall = -1, outer_wall = -1;
+    /// annular, fixed outer wall: the radius at which its servo stops.
+    double outer_radius_final = 0;
+    /// Fixed profile bounds along the gradient (LAMMPS scenes).
+    double fixed_lo = 0, fixed_hi = 0;
+    /// Lengths of the periodic directions spanning each bin.
+    double bin_span = 0;
+    /// LAMMPS dumps: per-atom stress*volume (xx yy zz xy xz yz, LAMMPS sign)
+    /// used instead of contact forces, when the dump has it.
+    const std::vector<std::array<double, 6>> *atom_stress = nullptr;
+  };
+
+  /// Build the scene of @p prm, validating it (InputError naming the file
+  /// and entry): contact time resolved by the step, box at least two
+  /// interaction ranges wide, no initial overlap beyond the tolerance.
+  Scene build_scene(const RunParameters &prm);
+
+  /// Profile range along the gradient at the current time.
+  std::pair<double, double> profile_bounds(const Scene &scene);
+
+  /// Nominal shear strain and shear rate of the scene.
+  double scene_strain(const Scene &scene);
+  double scene_shear_rate(const Scene &scene);
+
+  /// Scene-specific controls applied between steps (the annular fixed
+  /// wall stops its servo once it has reached its radius).
+  void update_scene_controls(Scene &scene);
+} // namespace granulo::dem
+
+#endif

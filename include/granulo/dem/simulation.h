@@ -1,0 +1,140 @@
+#ifndef GRANULO_DEM_SIMULATION_H
+#define GRANULO_DEM_SIMULATION_H
+
+#include <granulo/dem/box.h>
+#include <granulo/dem/contact_law.h>
+#include <granulo/dem/neighbor_list.h>
+#include <granulo/dem/particles.h>
+
+#include <cstdint>
+#include <iosfwd>
+#include <vector>
+
+namespace granulo::dem
+{
+  /// Servo of a box height or wall radius on a target normal stress: the
+  /// length L dilates with rate dL/dt / L = clamp(gain_rate (sigma - P),
+  /// -max_rate, max_rate). The dilation is affine, so the stress answers
+  /// within the step; gain_rate = gain d / (k_n dt) corrects the fraction
+  /// `gain` of the error per step for a packing of modulus k_n / d.
+  struct StressServo
+  {
+    double target_pressure = 0;
+    double gain_rate       = 0;
+    double max_rate        = 0;
+
+    double strain_rate(double measured) const
+    {
+      // Far below the target (a loose packing, a gas) the proportional
+      // rate would be tiny: compact at the bounded rate instead.
+      if (measured < 0.5 * target_pressure)
+        return -max_rate;
+      const double r = gain_rate * (measured - target_pressure);
+      return r > max_rate ? max_rate : (r < -max_rate ? -max_rate : r);
+    }
+  };
+
+  /// A rigid set of frozen particles (a rough wall) and how it moves.
+  struct WallGroup
+  {
+    enum class Motion
+    {
+      /// Constant velocity (zero: a fixed wall; else a moving plate).
+      translating,
+      /// Rigid rotation about the z axis through (axis_x, axis_y).
+      rotating,
+      /// Cylinder of radius `radius` about the z axis, radius servoed so
+      /// that the radial stress on it is servo.target_pressure.
+      radial_servo
+    };
+    Motion motion   = Motion::translating;
+    Vec3   velocity;
+    /// translating: the y velocity follows Newton's law under the grains,
+    /// gravity and the load target_pressure * load_area pushing along -y.
+    bool   load_controlled = false;
+    double target_pressure = 0;
+    double load_area       = 0;
+    /// Bound on |velocity.y| of a load-controlled plate (> 0): it keeps the
+    /// initial compaction of a loose packing gentle.
+    double max_speed = 0;
+    double angular_velocity = 0;
+    double axis_x = 0, axis_y = 0;
+    double      radius = 0, height = 0;
+    StressServo servo;
+
+    // Measured after every step (sum over the group, fixed order).
+    Vec3   total_force;
+    double total_mass  = 0;
+    double load_acceleration = 0;
+  };
+
+  /// Height servo of a Lees–Edwards box on sigma_yy.
+  struct BoxServo
+  {
+    bool        active = false;
+    StressServo control;
+    double      measured_syy = 0;
+  };
+
+  /// The particle system and its time integration (velocity Verlet for
+  /// translation and rotation, as LAMMPS fix nve/sphere).
+  class Simulation
+  {
+  public:
+    Particles              particles;
+    Box                    box;
+    ContactParameters      contact;
+    Vec3                   gravity;
+    double                 time_step = 1e-6;
+    std::vector<WallGroup> walls;
+    BoxServo               servo;
+
+    std::int64_t step   = 0;
+    double       time   = 0;
+    /// Accumulated Lees–Edwards strain (integral of the shear rate).
+    double strain = 0;
+    /// x momentum carried out of the box by particles that crossed a
+    /// Lees–Edwards boundary (their velocity jumps by -/+ shear velocity).
+    double lees_edwards_momentum = 0;
+
+    NeighborList neighbors;
+    /// Per-pair force on i and torque on j of the current step.
+    std::vector<Vec3> pair_force, pair_torque_j;
+
+    /// Build the neighbour list and compute the initial forces.
+    void initialize(double skin);
+    /// One time step.
+    void advance();
+
+    /// Current image offsets (depend on the box and the shear offset).
+    ImageTable images() const { return make_image_table(box); }
+
+    /// Smallest contact time between two mobile particles, and the
+    /// corresponding steps per contact.
+    double contact_time() const;
+
+    /// Hash of the full dynamic state, for bit-identity checks.
+    std::uint64_t state_hash() const;
+
+    void write_checkpoint(std::ostream &out) const;
+    void read_checkpoint(std::istream &in);
+
+  private:
+    std::vector<Vec3>   own_force, own_torque;
+    std::vector<double> servo_term;
+    /// initialize() computes forces without a velocity half-kick.
+    bool finish_step_forces_only = false;
+
+    void move_walls_and_box();
+    void compute_forces();
+    template <class Law, bool with_virial>
+    void compute_pair_forces(const Law &law);
+    void finish_step();
+  };
+
+  /// Sum f(0) + ... + f(n-1) in fixed blocks, independent of the number of
+  /// threads, so that reductions are bit-reproducible.
+  double deterministic_sum(std::size_t n, const double *values);
+} // namespace granulo::dem
+
+#endif

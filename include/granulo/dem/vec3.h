@@ -1,0 +1,41 @@
+#ifndef GRANULO_DEM_VEC3_H
+#define GRANULO_DEM_VEC3_H
+
+#include <cmath>
+
+namespace granulo::dem
+{
+  /// A plain 3-vector. The particle code uses it instead of deal.II's
+  /// Tensor so that the hot translation units stay free of deal.II headers.
+  struct Vec3
+  {
+    double x = 0, y = 0, z = 0;
+
+    constexpr Vec3() = default;
+    constexpr Vec3(double x_, double y_, double z_)
+      : x(x_), y(y_), z(z_)
+    {}
+
+    double &operator[](int k) { return k == 0 ? x : (k == 1 ? y : z); }
+    double operator[](int k) const { return k == 0 ? x : (k == 1 ? y : z); }
+
+    Vec3 &operator+=(const Vec3 &o) { x += o.x; y += o.y; z += o.z; return *this; }
+    Vec3 &operator-=(const Vec3 &o) { x -= o.x; y -= o.y; z -= o.z; return *this; }
+    Vec3 &operator*=(double s) { x *= s; y *= s; z *= s; return *this; }
+  };
+
+  inline Vec3 operator+(Vec3 a, const Vec3 &b) { return a += b; }
+  inline Vec3 operator-(Vec3 a, const Vec3 &b) { return a -= b; }
+  inline Vec3 operator-(const Vec3 &a) { return {-a.x, -a.y, -a.z}; }
+  inline Vec3 operator*(double s, Vec3 a) { return a *= s; }
+  inline Vec3 operator*(Vec3 a, double s) { return a *= s; }
+  inline double dot(const Vec3 &a, const Vec3 &b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
+  inline double norm_square(const Vec3 &a) { return dot(a, a); }
+  inline double norm(const Vec3 &a) { return std::sqrt(dot(a, a)); }
+  inline Vec3 cross(const Vec3 &a, const Vec3 &b)
+  {
+    return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
+  }
+} // namespace granulo::dem
+
+#endif

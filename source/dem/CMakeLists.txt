@@ -1,0 +1,17 @@
+# Embedded DEM: plain C++ with OpenMP below the application; depends on
+# granulo_core only (never on granulo_fem). Only parameters.cc includes
+# deal.II headers.
+add_library(granulo_dem STATIC
+  particles.cc
+  neighbor_list.cc
+  simulation.cc
+  checkpoint.cc
+  profiles.cc
+  scene.cc
+  lammps_io.cc
+  snapshot.cc
+  run.cc
+  parameters.cc
+  command.cc)
+granulo_setup_target(granulo_dem)
+target_link_libraries(granulo_dem granulo_core nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX)

@@ -1,0 +1,230 @@
+// Readers for LAMMPS data files (atom_style sphere) and text dumps.
+
+#include <granulo/core/input_error.h>
+#include <granulo/dem/lammps_io.h>
+
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+namespace granulo::dem
+{
+  namespace
+  {
+    [[noreturn]] void fail(const std::string &file, long line, const std::string &what)
+    {
+      throw core::InputError(file + (line > 0 ? ":" + std::to_string(line) : std::string()) +
+                             ": " + what);
+    }
+
+    std::string strip_comment(const std::string &s)
+    {
+      const auto k = s.find('#');
+      return k == std::string::npos ? s : s.substr(0, k);
+    }
+
+    bool blank(const std::string &s)
+    {
+      return s.find_first_not_of(" \t\r") == std::string::npos;
+    }
+  } // namespace
+
+  void read_lammps_data(const std::string &file, Particles &p, Box &box, int frozen_type)
+  {
+    std::ifstream in(file);
+    if (!in)
+      fail(file, 0, "cannot open LAMMPS data file");
+    std::string line;
+    long        n_line = 0;
+    long long   n_atoms = -1;
+    std::getline(in, line); // title
+    ++n_line;
+    std::map<long long, std::size_t> index_of_id;
+    while (std::getline(in, line))
+      {
+        ++n_line;
+        const std::string s = strip_comment(line);
+        if (blank(s))
+          continue;
+        std::istringstream ls(s);
+        if (s.find("atoms") != std::string::npos && s.find("types") == std::string::npos)
+          {
+            if (!(ls >> n_atoms))
+              fail(file, n_line, "expected 'N atoms'");
+          }
+        else if (s.find("xlo") != std::string::npos || s.find("ylo") != std::string::npos ||
+                 s.find("zlo") != std::string::npos)
+          {
+            double a, b;
+            if (!(ls >> a >> b))
+              fail(file, n_line, "expected 'lo hi' bounds");
+            const int k = s.find("xlo") != std::string::npos ? 0 : (s.find("ylo") != std::string::npos ? 1 : 2);
+            box.lo[k]     = a;
+            box.length[k] = b - a;
+          }
+        else if (s.find("xy") != std::string::npos && s.find("xz") != std::string::npos)
+          fail(file, n_line, "triclinic boxes are not supported");
+        else if (s.find("Atoms") != std::string::npos)
+          {
+            if (n_atoms < 0)
+              fail(file, n_line, "Atoms section before the atom count");
+            if (s.find('#') == std::string::npos && line.find('#') != std::string::npos &&
+                line.find("sphere") == std::string::npos)
+              fail(file, n_line, "Atoms section is not atom_style sphere");
+            long long read = 0;
+            while (read < n_atoms && std::getline(in, line))
+              {
+                ++n_line;
+                if (blank(line))
+                  continue;
+                std::istringstream as(line);
+                long long          id;
+                int                type;
+                double             d, rho, x, y, z;
+                if (!(as >> id >> type >> d >> rho >> x >> y >> z))
+                  fail(file, n_line, "expected 'id type diameter density x y z' (atom_style sphere)");
+                const int group = type == frozen_type ? 0 : free_particle;
+                p.add({x, y, z}, d, rho, type, group);
+                p.id.back()     = id;
+                index_of_id[id] = p.size() - 1;
+                ++read;
+              }
+            if (read != n_atoms)
+              fail(file, n_line, "file ends inside the Atoms section");
+          }
+        else if (s.find("Velocities") != std::string::npos)
+          {
+            long long read = 0;
+            while (read < n_atoms && std::getline(in, line))
+              {
+                ++n_line;
+                if (blank(line))
+                  continue;
+                std::istringstream vs(line);
+                long long          id;
+                Vec3               v, w;
+                if (!(vs >> id >> v.x >> v.y >> v.z >> w.x >> w.y >> w.z))
+                  fail(file, n_line, "expected 'id vx vy vz wx wy wz'");
+                const auto it = index_of_id.find(id);
+                if (it == index_of_id.end())
+                  fail(file, n_line, "velocity of unknown atom " + std::to_string(id));
+                if (p.is_free(it->second))
+                  {
+                    p.velocity[it->second] = v;
+                    p.omega[it->second]    = w;
+                  }
+                ++read;
+              }
+          }
+        else if (s.find("atom types") != std::string::npos || s.find("Masses") != std::string::npos)
+          continue;
+        else if (std::isalpha(static_cast<unsigned char>(s[s.find_first_not_of(" \t")])))
+          {
+            // Sections granulo does not need (Bonds, ...): skip their body.
+            continue;
+          }
+      }
+    if (n_atoms < 0 || static_cast<long long>(p.size()) != n_atoms)
+      fail(file, 0, "no Atoms section with the declared number of atoms");
+    for (int k = 0; k < 3; ++k)
+      if (!(box.length[k] > 0))
+        fail(file, 0, std::string("missing or empty box bounds along ") + "xyz"[k]);
+  }
+
+  std::vector<DumpFrame> read_lammps_dump(const std::string &file, double density, int frozen_type)
+  {
+    std::ifstream in(file);
+    if (!in)
+      fail(file, 0, "cannot open LAMMPS dump file");
+    std::vector<DumpFrame> frames;
+    std::string            line;
+    long                   n_line = 0;
+    auto next = [&](const char *what) {
+      if (!std::getline(in, line))
+        fail(file, n_line, std::string("file ends before ") + what);
+      ++n_line;
+      return line;
+    };
+    while (std::getline(in, line))
+      {
+        ++n_line;
+        if (blank(line))
+          continue;
+        if (line.rfind("ITEM: TIMESTEP", 0) != 0)
+          fail(file, n_line, "expected 'ITEM: TIMESTEP'");
+        DumpFrame f;
+        f.timestep = std::stoll(next("the timestep"));
+        if (next("ITEM: NUMBER OF ATOMS").rfind("ITEM: NUMBER OF ATOMS", 0) != 0)
+          fail(file, n_line, "expected 'ITEM: NUMBER OF ATOMS'");
+        const long long n = std::stoll(next("the number of atoms"));
+        const std::string bounds = next("ITEM: BOX BOUNDS");
+        if (bounds.rfind("ITEM: BOX BOUNDS", 0) != 0)
+          fail(file, n_line, "expected 'ITEM: BOX BOUNDS'");
+        {
+          std::istringstream bs(bounds.substr(16));
+          std::string        flag;
+          for (int k = 0; k < 3; ++k)
+            {
+              if (bs >> flag)
+                f.box.periodic[k] = flag == "pp";
+              std::istringstream ls(next("box bounds"));
+              double             a, b;
+              if (!(ls >> a >> b))
+                fail(file, n_line, "expected 'lo hi'");
+              f.box.lo[k]     = a;
+              f.box.length[k] = b - a;
+            }
+        }
+        const std::string atoms = next("ITEM: ATOMS");
+        if (atoms.rfind("ITEM: ATOMS", 0) != 0)
+          fail(file, n_line, "expected 'ITEM: ATOMS'");
+        std::istringstream       hs(atoms.substr(11));
+        std::vector<std::string> cols;
+        for (std::string c; hs >> c;)
+          cols.push_back(c);
+        auto col = [&](std::initializer_list<const char *> names) {
+          for (const char *nm : names)
+            for (std::size_t k = 0; k < cols.size(); ++k)
+              if (cols[k] == nm)
+                return static_cast<int>(k);
+          return -1;
+        };
+        const int c_id = col({"id"}), c_type = col({"type"});
+        const int c_x = col({"x", "xu"}), c_y = col({"y", "yu"}), c_z = col({"z", "zu"});
+        const int c_vx = col({"vx"}), c_vy = col({"vy"}), c_vz = col({"vz"});
+        const int c_r = col({"radius"}), c_d = col({"diameter"});
+        const int c_wx = col({"omegax"}), c_wy = col({"omegay"}), c_wz = col({"omegaz"});
+        int       c_s = -1;
+        for (std::size_t k = 0; k < cols.size(); ++k)
+          if (cols[k].rfind("c_", 0) == 0 && cols[k].size() > 3 &&
+              cols[k].compare(cols[k].size() - 3, 3, "[1]") == 0 && k + 5 < cols.size())
+            c_s = static_cast<int>(k);
+        if (c_id < 0 || c_type < 0 || c_x < 0 || c_y < 0 || c_z < 0 || c_vx < 0 || c_vy < 0 ||
+            c_vz < 0 || (c_r < 0 && c_d < 0))
+          fail(file, n_line, "dump needs columns id type x y z vx vy vz radius (or diameter)");
+        std::vector<double> v(cols.size());
+        for (long long a = 0; a < n; ++a)
+          {
+            std::istringstream ls(next("the atoms"));
+            for (auto &x : v)
+              if (!(ls >> x))
+                fail(file, n_line, "expected " + std::to_string(cols.size()) + " columns");
+            const double d     = c_r >= 0 ? 2 * v[c_r] : v[c_d];
+            const int    type  = static_cast<int>(v[c_type]);
+            const int    group = type == frozen_type ? 0 : free_particle;
+            f.particles.add({v[c_x], v[c_y], v[c_z]}, d, density, type, group,
+                            {v[c_vx], v[c_vy], v[c_vz]});
+            f.particles.id.back() = static_cast<std::int64_t>(v[c_id]);
+            if (c_wx >= 0 && c_wy >= 0 && c_wz >= 0)
+              f.particles.omega.back() = {v[c_wx], v[c_wy], v[c_wz]};
+            if (c_s >= 0)
+              f.atom_stress.push_back({{v[c_s], v[c_s + 1], v[c_s + 2], v[c_s + 3], v[c_s + 4], v[c_s + 5]}});
+          }
+        frames.push_back(std::move(f));
+      }
+    if (frames.empty())
+      fail(file, 0, "no frames in LAMMPS dump");
+    return frames;
+  }
+} // namespace granulo::dem

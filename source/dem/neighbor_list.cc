@@ -1,0 +1,364 @@
+// Cell-grid construction of the half Verlet list, with Lees–Edwards images.
+
+#include <granulo/core/input_error.h>
+#include <granulo/dem/neighbor_list.h>
+
+#include <algorithm>
+#include <cmath>
+
+namespace granulo::dem
+{
+  namespace
+  {
+    /// Lees–Edwards jumps happen here only, at list builds: between builds
+    /// particles may leave the box by less than the skin, which keeps every
+    /// stored pair image valid. Returns the x momentum carried across.
+    double wrap_into_box(Particles &p, Box &box)
+    {
+      double     carried = 0;
+      const Vec3 L       = box.length;
+      if (box.lees_edwards)
+        box.shear_offset -= std::floor(box.shear_offset / L.x) * L.x;
+      for (std::size_t i = 0; i < p.size(); ++i)
+        {
+          Vec3 &x = p.position[i];
+          if (box.periodic[1])
+            {
+              while (x.y >= box.lo.y + L.y)
+                {
+                  x.y -= L.y;
+                  if (box.lees_edwards)
+                    {
+                      x.x -= box.shear_offset;
+                      p.velocity[i].x -= box.shear_velocity();
+                      carried += p.mass[i] * box.shear_velocity();
+                    }
+                }
+              while (x.y < box.lo.y)
+                {
+                  x.y += L.y;
+                  if (box.lees_edwards)
+                    {
+                      x.x += box.shear_offset;
+                      p.velocity[i].x += box.shear_velocity();
+                      carried -= p.mass[i] * box.shear_velocity();
+                    }
+                }
+            }
+          for (int k : {0, 2})
+            if (box.periodic[k])
+              {
+                double &c = x[k];
+                c -= std::floor((c - box.lo[k]) / L[k]) * L[k];
+                if (c >= box.lo[k] + L[k]) // rounding of the line above
+                  c = box.lo[k];
+              }
+        }
+      return carried;
+    }
+
+    struct Grid
+    {
+      int    n[3];
+      double lo[3];
+      double inv_size[3];
+
+      int coordinate(int k, double x) const
+      {
+        const int c = static_cast<int>(std::floor((x - lo[k]) * inv_size[k]));
+        return std::clamp(c, 0, n[k] - 1);
+      }
+      std::size_t index(int cx, int cy, int cz) const
+      {
+        return (static_cast<std::size_t>(cz) * n[1] + cy) * n[0] + cx;
+      }
+    };
+
+    Grid make_grid(const Particles &p, const Box &box, double cell_size)
+    {
+      Grid         g;
+      const double n_particles = static_cast<double>(p.size());
+      double       lo[3], extent[3];
+      for (int k = 0; k < 3; ++k)
+        {
+          if (box.periodic[k])
+            {
+              lo[k]     = box.lo[k];
+              extent[k] = box.length[k];
+            }
+          else
+            {
+              double a = 1e300, b = -1e300;
+              for (const auto &x : p.position)
+                {
+                  a = std::min(a, x[k]);
+                  b = std::max(b, x[k]);
+                }
+              lo[k]     = a;
+              extent[k] = std::max(b - a, 1e-300);
+            }
+        }
+      // Sparse scenes (a few spheres in a large open box) would otherwise
+      // allocate huge grids: grow the cells until there are few per sphere.
+      for (;;)
+        {
+          double total = 1;
+          for (int k = 0; k < 3; ++k)
+            {
+              int n = static_cast<int>(std::floor(extent[k] / cell_size));
+              n     = std::max(n, 1);
+              // A periodic direction with fewer than three cells would see
+              // the same cell twice in the stencil: use one cell instead.
+              if (box.periodic[k] && n < 3)
+                n = 1;
+              g.n[k] = n;
+              total *= n;
+            }
+          if (total <= 4 * n_particles + 1000)
+            break;
+          cell_size *= 1.25;
+        }
+      for (int k = 0; k < 3; ++k)
+        {
+          g.lo[k]       = lo[k];
+          g.inv_size[k] = g.n[k] / extent[k];
+        }
+      return g;
+    }
+
+    struct OldContact
+    {
+      std::int64_t partner_id;
+      Vec3         history;
+    };
+  } // namespace
+
+  void rebuild_neighbor_list(Particles &particles, Box &box,
+                             NeighborList &list, double time,
+                             double *carried_momentum)
+  {
+    list.reference_time = time;
+    const std::size_t n = particles.size();
+    const double      carried = wrap_into_box(particles, box);
+    if (carried_momentum)
+      *carried_momentum += carried;
+
+    double r_max = 0;
+    for (double r : particles.radius)
+      r_max = std::max(r_max, r);
+    const double skin = list.skin;
+    const Grid   grid = make_grid(particles, box, 2 * r_max + skin);
+    if (box.lees_edwards && grid.n[1] < 3)
+      throw core::InputError(
+        "Lees-Edwards box too small: its height must hold at least three "
+        "neighbour cells (3 x (largest diameter + skin))");
+
+    // Counting sort of the particles by cell: cells become contiguous index
+    // ranges and neighbours close in memory.
+    const std::size_t          n_cells = static_cast<std::size_t>(grid.n[0]) * grid.n[1] * grid.n[2];
+    std::vector<std::uint32_t> cell_start(n_cells + 1, 0);
+    std::vector<std::uint32_t> cell_of(n);
+    for (std::size_t i = 0; i < n; ++i)
+      {
+        const Vec3 &x = particles.position[i];
+        cell_of[i]    = static_cast<std::uint32_t>(
+          grid.index(grid.coordinate(0, x.x), grid.coordinate(1, x.y),
+                     grid.coordinate(2, x.z)));
+        ++cell_start[cell_of[i] + 1];
+      }
+    for (std::size_t c = 0; c < n_cells; ++c)
+      cell_start[c + 1] += cell_start[c];
+    std::vector<std::uint32_t> order(n), new_index(n);
+    {
+      std::vector<std::uint32_t> fill(cell_start.begin(), cell_start.end() - 1);
+      for (std::size_t i = 0; i < n; ++i)
+        {
+          const std::uint32_t k = fill[cell_of[i]]++;
+          order[k]              = static_cast<std::uint32_t>(i);
+          new_index[i]          = k;
+        }
+    }
+
+    // Springs of current contacts, keyed by new index and partner id.
+    std::vector<std::uint32_t> old_first(n + 1, 0);
+    std::vector<OldContact>    old_contacts;
+    if (!list.partner.empty())
+      {
+        for (std::size_t i = 0; i + 1 < list.first.size(); ++i)
+          for (std::uint32_t p = list.first[i]; p < list.first[i + 1]; ++p)
+            if (norm_square(list.history[p]) != 0)
+              {
+                ++old_first[new_index[i] + 1];
+                ++old_first[new_index[list.partner[p]] + 1];
+              }
+        for (std::size_t i = 0; i < n; ++i)
+          old_first[i + 1] += old_first[i];
+        old_contacts.resize(old_first[n]);
+        std::vector<std::uint32_t> fill(old_first.begin(), old_first.end() - 1);
+        for (std::size_t i = 0; i + 1 < list.first.size(); ++i)
+          for (std::uint32_t p = list.first[i]; p < list.first[i + 1]; ++p)
+            if (norm_square(list.history[p]) != 0)
+              {
+                const std::uint32_t j = list.partner[p];
+                old_contacts[fill[new_index[i]]++] = {particles.id[j], list.history[p]};
+                old_contacts[fill[new_index[j]]++] = {particles.id[i], -list.history[p]};
+              }
+      }
+
+    particles.permute(order);
+
+    const Vec3   L        = box.length;
+    const double offset   = box.shear_offset;
+    const auto  &pos      = particles.position;
+    const auto  &rad      = particles.radius;
+    const auto  &group    = particles.wall_group;
+
+    // Visit every candidate partner j > i of particle i within range, with
+    // its image code.
+    auto visit = [&](std::size_t i, auto &&take) {
+      const Vec3 xi  = pos[i];
+      const int  cyi = grid.coordinate(1, xi.y);
+      const int  czi = grid.coordinate(2, xi.z);
+      const bool i_frozen = group[i] != free_particle;
+
+      auto axis_cells = [&](int k, int centre, int *cells) {
+        int m = 0;
+        if (grid.n[k] == 1)
+          cells[m++] = 0;
+        else
+          for (int dc = -1; dc <= 1; ++dc)
+            {
+              int c = centre + dc;
+              if (box.periodic[k])
+                c = (c + grid.n[k]) % grid.n[k];
+              else if (c < 0 || c >= grid.n[k])
+                continue;
+              cells[m++] = c;
+            }
+        return m;
+      };
+
+      int ys[3], zs[3];
+      const int n_y = axis_cells(1, cyi, ys);
+      const int n_z = axis_cells(2, czi, zs);
+      for (int a = 0; a < n_y; ++a)
+        {
+          // Rows across the Lees–Edwards boundary: the partner image is
+          // shifted by the offset, so look around x_i -/+ offset.
+          double x_centre = xi.x;
+          if (box.lees_edwards && grid.n[1] > 1)
+            {
+              const bool crossed_down = (cyi == 0 && ys[a] == grid.n[1] - 1);
+              const bool crossed_up   = (cyi == grid.n[1] - 1 && ys[a] == 0);
+              if (crossed_down)
+                x_centre = xi.x + offset;
+              else if (crossed_up)
+                x_centre = xi.x - offset;
+              x_centre -= std::floor((x_centre - box.lo.x) / L.x) * L.x;
+            }
+          int       xs[3];
+          const int n_x = axis_cells(0, grid.coordinate(0, x_centre), xs);
+          for (int b = 0; b < n_z; ++b)
+            for (int c = 0; c < n_x; ++c)
+              {
+                const std::size_t cell = grid.index(xs[c], ys[a], zs[b]);
+                for (std::uint32_t j = cell_start[cell]; j < cell_start[cell + 1]; ++j)
+                  {
+                    if (j <= i || (i_frozen && group[j] != free_particle))
+                      continue;
+                    Vec3 d  = xi - pos[j];
+                    int  nx = 0, ny = 0, nz = 0;
+                    if (box.periodic[1])
+                      {
+                        ny = static_cast<int>(std::nearbyint(d.y / L.y));
+                        d.y -= ny * L.y;
+                        if (box.lees_edwards)
+                          d.x -= ny * offset;
+                      }
+                    if (box.periodic[0])
+                      {
+                        nx = static_cast<int>(std::nearbyint(d.x / L.x));
+                        d.x -= nx * L.x;
+                      }
+                    if (box.periodic[2])
+                      {
+                        nz = static_cast<int>(std::nearbyint(d.z / L.z));
+                        d.z -= nz * L.z;
+                      }
+                    const double rc = rad[i] + rad[j] + skin;
+                    if (norm_square(d) < rc * rc)
+                      take(j, image_code(nx, ny, nz));
+                  }
+              }
+        }
+    };
+
+    std::vector<std::uint32_t> &first = list.first;
+    first.assign(n + 1, 0);
+#pragma omp parallel for schedule(static)
+    for (std::size_t i = 0; i < n; ++i)
+      {
+        std::uint32_t count = 0;
+        visit(i, [&](std::uint32_t, int) { ++count; });
+        first[i + 1] = count;
+      }
+    for (std::size_t i = 0; i < n; ++i)
+      first[i + 1] += first[i];
+    const std::size_t n_pairs = first[n];
+    list.partner.resize(n_pairs);
+    list.image.resize(n_pairs);
+    list.history.assign(n_pairs, Vec3());
+#pragma omp parallel for schedule(static)
+    for (std::size_t i = 0; i < n; ++i)
+      {
+        std::uint32_t p = first[i];
+        visit(i, [&](std::uint32_t j, int code) {
+          list.partner[p] = j;
+          list.image[p]   = static_cast<std::uint8_t>(code);
+          ++p;
+        });
+        // Carry the springs over.
+        for (std::uint32_t q = first[i]; q < first[i + 1]; ++q)
+          {
+            const std::int64_t partner_id = particles.id[list.partner[q]];
+            for (std::uint32_t c = old_first[i]; c < old_first[i + 1]; ++c)
+              if (old_contacts[c].partner_id == partner_id)
+                {
+                  list.history[q] = old_contacts[c].history;
+                  break;
+                }
+          }
+      }
+
+    list.incoming_first.assign(n + 1, 0);
+    for (std::size_t p = 0; p < n_pairs; ++p)
+      ++list.incoming_first[list.partner[p] + 1];
+    for (std::size_t i = 0; i < n; ++i)
+      list.incoming_first[i + 1] += list.incoming_first[i];
+    list.incoming_pair.resize(n_pairs);
+    {
+      std::vector<std::uint32_t> fill(list.incoming_first.begin(), list.incoming_first.end() - 1);
+      for (std::size_t p = 0; p < n_pairs; ++p)
+        list.incoming_pair[fill[list.partner[p]]++] = static_cast<std::uint32_t>(p);
+    }
+
+    list.reference_position     = particles.position;
+    list.reference_shear_offset = box.shear_offset;
+    list.reference_height       = box.length.y;
+    list.range                  = 2 * r_max;
+    ++list.n_builds;
+  }
+
+  bool neighbor_list_is_stale(const NeighborList &list, const Box &box,
+                              double max_displacement, double time)
+  {
+    if (list.first.empty())
+      return true;
+    double affine = 0;
+    if (box.lees_edwards)
+      affine = (std::abs(box.shear_rate) * (time - list.reference_time) +
+                std::abs(box.length.y / list.reference_height - 1.0)) *
+               (list.range + 2 * list.skin);
+    return 2 * max_displacement + affine > list.skin;
+  }
+} // namespace granulo::dem

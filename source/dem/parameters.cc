@@ -1,0 +1,295 @@
+// Every entry of `granulo dem`, declared and parsed in one place (the only
+// DEM translation unit that includes deal.II).
+
+#include <deal.II/base/parameter_handler.h>
+
+#include <granulo/core/input_error.h>
+#include <granulo/core/parameter_io.h>
+#include <granulo/dem/parameters.h>
+
+#include <sstream>
+
+namespace granulo::dem
+{
+  using dealii::Patterns::Bool;
+  using dealii::Patterns::Double;
+  using dealii::Patterns::Integer;
+  using dealii::Patterns::List;
+  using dealii::Patterns::Selection;
+  using dealii::Patterns::Anything;
+
+  void declare_parameters(dealii::ParameterHandler &prm)
+  {
+    prm.declare_entry("Scene", "simple-shear",
+                      Selection("simple-shear|plane-shear-gravity|annular|lammps-data|lammps-dump"),
+                      "simple-shear: Lees-Edwards periodic box at imposed normal stress "
+                      "(Loading/Confining pressure) and shear rate or inertial number; "
+                      "plane-shear-gravity: rough bottom wall fixed, rough top plate moving "
+                      "under a normal load, periodic in x and z; annular: Couette cell, "
+                      "rotating rough inner cylinder, periodic in z; lammps-data: start from "
+                      "a LAMMPS data file (atom_style sphere); lammps-dump: coarse-grain the "
+                      "frames of a LAMMPS text dump (no time integration).");
+
+    prm.enter_subsection("Particles");
+    prm.declare_entry("Size distribution", "bidisperse", Selection("mono|bidisperse|polydisperse"),
+                      "mono: all spheres of Small diameter; bidisperse: Small and Large "
+                      "diameter mixed at Large volume fraction; polydisperse: diameters "
+                      "uniform between Small and Large diameter.");
+    prm.declare_entry("Small diameter", "0.002", Double(0), "d_S in m (thesis Table 3.1: 2 mm).");
+    prm.declare_entry("Large diameter", "0.003", Double(0), "d_L in m (thesis Table 3.1: 3 mm).");
+    prm.declare_entry("Large volume fraction", "0.5", Double(0, 1),
+                      "Fraction of the solid volume in large spheres (bidisperse), in [0,1].");
+    prm.declare_entry("Density", "2500", Double(0), "Particle density rho_p in kg/m^3 (thesis: 2500).");
+    prm.declare_entry("Number of particles", "2000", Integer(1),
+                      "Mobile spheres (simple-shear, plane-shear-gravity, annular; the "
+                      "annular cell height follows from it at solid fraction 0.6).");
+    prm.declare_entry("Initial solid fraction", "0.3", Double(0.01, 0.4),
+                      "Solid fraction of the random initial packing (random sequential "
+                      "insertion, in [0.01,0.4]); the servo or plate then compacts it.");
+    prm.declare_entry("Random seed", "1", Integer(0), "Seed of the packing generator (integer >= 0).");
+    prm.declare_entry("Overlap tolerance", "0.01", Double(0),
+                      "Largest initial overlap accepted, in diameters of the smaller sphere "
+                      "(checked for every scene; LAMMPS packings may overlap slightly).");
+    prm.leave_subsection();
+
+    prm.enter_subsection("Contact");
+    prm.declare_entry("Model", "thesis", Selection("thesis|lammps-hooke-history"),
+                      "thesis: Eq. 3.1, linear spring-dashpot, damping from the restitution "
+                      "coefficient, no tensile force, history rotated into the tangent plane; "
+                      "lammps-hooke-history: LAMMPS pair gran/hooke/history term for term "
+                      "(damping rates times the effective mass).");
+    prm.declare_entry("Normal stiffness", "1e5", Double(0), "k_n in N/m (thesis: 1e5).");
+    prm.declare_entry("Tangential stiffness ratio", "0.285714285714286", Double(0),
+                      "k_t / k_n (dimensionless, >= 0; conventional 2/7, also the LAMMPS default).");
+    prm.declare_entry("Friction coefficient", "0.5", Double(0), "mu_p, Coulomb friction (thesis: 0.5).");
+    prm.declare_entry("Restitution coefficient", "0.7", Double(1e-6, 1),
+                      "thesis model: normal restitution e in (0,1]; gamma_n = 2 sqrt(m_eff k_n) "
+                      "(-ln e)/sqrt(pi^2 + ln^2 e). 0.7 as in Chialvo et al. 2012.");
+    prm.declare_entry("Tangential damping ratio", "0.5", Double(0),
+                      "thesis model: gamma_t / gamma_n (>= 0; 0.5 as the LAMMPS default).");
+    prm.declare_entry("Normal damping rate", "0", Double(0),
+                      "lammps model: gamma_n in 1/s (force = m_eff gamma_n v_n).");
+    prm.declare_entry("Tangential damping rate", "0", Double(0),
+                      "lammps model: gamma_t in 1/s (LAMMPS dampflag 0 means 0).");
+    prm.leave_subsection();
+
+    prm.enter_subsection("Integration");
+    prm.declare_entry("Time step", "1e-6", Double(0), "Delta t in s (thesis: 1e-6).");
+    prm.declare_entry("Minimum steps per contact", "10", Double(1),
+                      "Refuse to run when the binary contact time of the two smallest spheres "
+                      "is shorter than this many steps (>= 1).");
+    prm.declare_entry("Neighbor skin", "0.1", Double(0),
+                      "Verlet skin as a fraction of the largest diameter (>= 0); the list is "
+                      "rebuilt when a sphere has moved half of it.");
+    prm.declare_entry("Number of steps", "100000", Integer(0), "Time steps of the run (>= 0).");
+    prm.declare_entry("Threads", "0", Integer(0),
+                      "OpenMP threads (0: OMP_NUM_THREADS or all cores). Results do not "
+                      "depend on it.");
+    prm.leave_subsection();
+
+    prm.enter_subsection("Loading");
+    prm.declare_entry("Confining pressure", "1e4", Double(0),
+                      "Target normal stress in Pa: sigma_yy of the simple-shear servo, load of "
+                      "the plane-shear plate, radial stress of the annular outer wall.");
+    prm.declare_entry("Gravity", "0, 0, 0", List(Double(), 3, 3),
+                      "Gravity vector g_x, g_y, g_z in m/s^2.");
+    prm.leave_subsection();
+
+    prm.enter_subsection("Simple shear");
+    prm.declare_entry("Box length x", "8", Double(0), "Flow length L_x in mean diameters.");
+    prm.declare_entry("Box length z", "8", Double(0), "Vorticity length L_z in mean diameters.");
+    prm.declare_entry("Control", "inertial-number", Selection("inertial-number|shear-rate"),
+                      "Impose the inertial number I (shear rate I sqrt(P/rho_p)/d at the "
+                      "target pressure) or the shear rate.");
+    prm.declare_entry("Shear rate", "50", Double(0), "Imposed shear rate in 1/s (Control = shear-rate).");
+    prm.declare_entry("Inertial number", "0.1", Double(0), "Imposed I (Control = inertial-number), > 0.");
+    prm.declare_entry("Servo gain", "0.3", Double(0, 1),
+                      "Fraction of the stress error corrected per step for a packing of "
+                      "modulus k_n/d (dimensionless, (0,1]); also used by the annular outer wall.");
+    prm.declare_entry("Servo maximum strain rate", "1", Double(0),
+                      "Bound on the servo dilation rate in units of the shear rate (annular: "
+                      "of the inner angular velocity); it sets how gently a loose packing is "
+                      "compacted.");
+    prm.leave_subsection();
+
+    prm.enter_subsection("Plane shear");
+    prm.declare_entry("Box length x", "10", Double(0), "Flow length in mean diameters (periodic).");
+    prm.declare_entry("Box length z", "6", Double(0), "Vorticity length in mean diameters (periodic).");
+    prm.declare_entry("Plate velocity", "0.1", Double(), "x velocity of the top plate in m/s.");
+    prm.leave_subsection();
+
+    prm.enter_subsection("Annular");
+    prm.declare_entry("Inner radius", "0.02", Double(0), "Radius of the inner cylinder (sphere centres) in m.");
+    prm.declare_entry("Outer radius", "0.035", Double(0), "Radius of the outer cylinder (sphere centres) in m.");
+    prm.declare_entry("Inner angular velocity", "5", Double(), "Omega of the inner cylinder in rad/s.");
+    prm.declare_entry("Outer wall", "pressure", Selection("pressure|fixed"),
+                      "pressure: the outer radius is servoed to Loading/Confining pressure; "
+                      "fixed: the servo compacts the loose packing until the wall reaches "
+                      "Outer radius, then the wall stays there.");
+    prm.leave_subsection();
+
+    prm.enter_subsection("LAMMPS");
+    prm.declare_entry("Data file", "", Anything(), "LAMMPS data file (atom_style sphere), Scene = lammps-data.");
+    prm.declare_entry("Dump file", "", Anything(),
+                      "LAMMPS text dump (id type x y z vx vy vz radius [c_s[1..6] from "
+                      "compute stress/atom NULL virial]), Scene = lammps-dump.");
+    prm.declare_entry("Frozen type", "2", Integer(), "Atom type held fixed (a rough wall); -1 for none.");
+    prm.declare_entry("Periodic", "true, true, false", List(Bool(), 3, 3),
+                      "Periodicity in x, y, z (LAMMPS boundary p p fs is true, true, false).");
+    prm.declare_entry("Gradient axis", "z", Selection("x|y|z"), "Axis along which profiles are binned.");
+    prm.declare_entry("Flow axis", "x", Selection("x|y|z"), "Direction of the mean flow.");
+    prm.leave_subsection();
+
+    prm.enter_subsection("Output");
+    prm.declare_entry("Directory", "dem-output", Anything(),
+                      "Output directory; it appears complete or not at all.");
+    prm.declare_entry("Sample interval", "100", Integer(1), "Steps between profile samples (>= 1).");
+    prm.declare_entry("Time series interval", "100", Integer(0), "Steps between rows of timeseries.csv (0: none).");
+    prm.declare_entry("Snapshot interval", "0", Integer(0), "Steps between VTP particle snapshots (0: none).");
+    prm.declare_entry("Number of bins", "10", Integer(1), "Bins of profile.csv along y or r (>= 1).");
+    prm.declare_entry("Number of blocks", "10", Integer(1), "Blocks of the steady window for error bars (>= 1).");
+    prm.declare_entry("Averaging start", "0.5", Double(0, 1),
+                      "Fraction of the run after which the flow counts as steady, in [0,1].");
+    prm.declare_entry("Progress interval", "10", Double(0), "Seconds of wall time between progress lines (0: none).");
+    prm.leave_subsection();
+
+    prm.enter_subsection("Checkpoint");
+    prm.declare_entry("File", "", Anything(), "Checkpoint file (empty: Output/Directory + '.checkpoint').");
+    prm.declare_entry("Interval", "0", Integer(0), "Steps between checkpoints, written atomically (0: none).");
+    prm.declare_entry("Restart", "false", Bool(), "Continue from the checkpoint file.");
+    prm.declare_entry("Stop after step", "-1", Integer(-1),
+                      "Write a checkpoint and stop at this step without final output "
+                      "(for time-limited jobs; -1: run to the end).");
+    prm.leave_subsection();
+  }
+
+  namespace
+  {
+    Vec3 vec(const std::string &text)
+    {
+      std::istringstream in(text);
+      Vec3               v;
+      char               comma;
+      in >> v.x >> comma >> v.y >> comma >> v.z;
+      return v;
+    }
+    int axis(const std::string &a) { return a == "x" ? 0 : (a == "y" ? 1 : 2); }
+  } // namespace
+
+  RunParameters parse_parameters(dealii::ParameterHandler &prm, const std::string &file)
+  {
+    RunParameters p;
+    p.prm_file = file;
+    const std::string scene = prm.get("Scene");
+    p.scene = scene == "simple-shear" ? SceneType::simple_shear :
+              scene == "plane-shear-gravity" ? SceneType::plane_shear_gravity :
+              scene == "annular" ? SceneType::annular :
+              scene == "lammps-data" ? SceneType::lammps_data : SceneType::lammps_dump;
+
+    prm.enter_subsection("Particles");
+    const std::string sizes = prm.get("Size distribution");
+    p.sizes = sizes == "mono" ? SizeDistribution::mono :
+              sizes == "bidisperse" ? SizeDistribution::bidisperse : SizeDistribution::polydisperse;
+    p.small_diameter         = prm.get_double("Small diameter");
+    p.large_diameter         = prm.get_double("Large diameter");
+    p.large_volume_fraction  = prm.get_double("Large volume fraction");
+    p.density                = prm.get_double("Density");
+    p.n_particles            = prm.get_integer("Number of particles");
+    p.initial_solid_fraction = prm.get_double("Initial solid fraction");
+    p.random_seed            = prm.get_integer("Random seed");
+    p.overlap_tolerance      = prm.get_double("Overlap tolerance");
+    prm.leave_subsection();
+
+    prm.enter_subsection("Contact");
+    p.contact.model = prm.get("Model") == "thesis" ? ContactModel::thesis : ContactModel::lammps_hooke_history;
+    p.contact.normal_stiffness         = prm.get_double("Normal stiffness");
+    p.contact.tangential_stiffness     = prm.get_double("Tangential stiffness ratio") * p.contact.normal_stiffness;
+    p.contact.friction                 = prm.get_double("Friction coefficient");
+    p.contact.restitution              = prm.get_double("Restitution coefficient");
+    p.contact.tangential_damping_ratio = prm.get_double("Tangential damping ratio");
+    p.contact.normal_damping_rate      = prm.get_double("Normal damping rate");
+    p.contact.tangential_damping_rate  = prm.get_double("Tangential damping rate");
+    prm.leave_subsection();
+
+    prm.enter_subsection("Integration");
+    p.time_step             = prm.get_double("Time step");
+    p.min_steps_per_contact = prm.get_double("Minimum steps per contact");
+    p.skin                  = prm.get_double("Neighbor skin");
+    p.n_steps               = prm.get_integer("Number of steps");
+    p.threads               = prm.get_integer("Threads");
+    prm.leave_subsection();
+
+    prm.enter_subsection("Loading");
+    p.pressure = prm.get_double("Confining pressure");
+    p.gravity  = vec(prm.get("Gravity"));
+    prm.leave_subsection();
+
+    prm.enter_subsection("Simple shear");
+    p.box_x_diameters        = prm.get_double("Box length x");
+    p.box_z_diameters        = prm.get_double("Box length z");
+    p.impose_inertial_number = prm.get("Control") == "inertial-number";
+    p.shear_rate             = prm.get_double("Shear rate");
+    p.inertial_number        = prm.get_double("Inertial number");
+    p.servo_gain             = prm.get_double("Servo gain");
+    p.servo_max_rate         = prm.get_double("Servo maximum strain rate");
+    prm.leave_subsection();
+
+    prm.enter_subsection("Plane shear");
+    p.plane_x_diameters = prm.get_double("Box length x");
+    p.plane_z_diameters = prm.get_double("Box length z");
+    p.plate_velocity    = prm.get_double("Plate velocity");
+    prm.leave_subsection();
+
+    prm.enter_subsection("Annular");
+    p.inner_radius           = prm.get_double("Inner radius");
+    p.outer_radius           = prm.get_double("Outer radius");
+    p.inner_angular_velocity = prm.get_double("Inner angular velocity");
+    p.outer_wall_servo       = prm.get("Outer wall") == "pressure";
+    prm.leave_subsection();
+
+    prm.enter_subsection("LAMMPS");
+    p.data_file   = prm.get("Data file");
+    p.dump_file   = prm.get("Dump file");
+    p.frozen_type = prm.get_integer("Frozen type");
+    {
+      std::istringstream in(prm.get("Periodic"));
+      std::string        item;
+      for (int k = 0; k < 3 && std::getline(in, item, ','); ++k)
+        p.periodic[k] = item.find("true") != std::string::npos;
+    }
+    p.gradient_axis = axis(prm.get("Gradient axis"));
+    p.flow_axis     = axis(prm.get("Flow axis"));
+    prm.leave_subsection();
+
+    prm.enter_subsection("Output");
+    p.output_directory     = prm.get("Directory");
+    p.sample_interval      = prm.get_integer("Sample interval");
+    p.time_series_interval = prm.get_integer("Time series interval");
+    p.snapshot_interval    = prm.get_integer("Snapshot interval");
+    p.n_bins               = prm.get_integer("Number of bins");
+    p.n_blocks             = prm.get_integer("Number of blocks");
+    p.averaging_start      = prm.get_double("Averaging start");
+    p.progress_interval    = prm.get_double("Progress interval");
+    prm.leave_subsection();
+
+    prm.enter_subsection("Checkpoint");
+    p.checkpoint_file     = prm.get("File");
+    p.checkpoint_interval = prm.get_integer("Interval");
+    p.restart             = prm.get_bool("Restart");
+    p.stop_after_step     = prm.get_integer("Stop after step");
+    prm.leave_subsection();
+
+    using core::require;
+    require(p.pressure > 0 || p.scene == SceneType::lammps_data || p.scene == SceneType::lammps_dump,
+            file, "Loading/Confining pressure", "must be positive");
+    require(p.scene != SceneType::lammps_data || !p.data_file.empty(), file, "LAMMPS/Data file",
+            "required for Scene = lammps-data");
+    require(p.scene != SceneType::lammps_dump || !p.dump_file.empty(), file, "LAMMPS/Dump file",
+            "required for Scene = lammps-dump");
+    require(p.gradient_axis != p.flow_axis, file, "LAMMPS/Flow axis", "must differ from Gradient axis");
+    require(p.scene != SceneType::annular || p.outer_radius > p.inner_radius, file,
+            "Annular/Outer radius", "must exceed Inner radius");
+    require(p.time_step > 0, file, "Integration/Time step", "must be positive");
+    return p;
+  }
+} // namespace granulo::dem

@@ -1,0 +1,369 @@
+// The DEM run: time loop, sampling, checkpoints, progress and outputs.
+
+#include <granulo/core/input_error.h>
+#include <granulo/dem/lammps_io.h>
+#include <granulo/dem/profiles.h>
+#include <granulo/dem/run.h>
+#include <granulo/dem/scene.h>
+#include <granulo/dem/snapshot.h>
+
+#include <nlohmann/json.hpp>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <omp.h>
+#include <ostream>
+#include <sstream>
+
+namespace granulo::dem
+{
+  namespace
+  {
+    /// One line of timeseries.csv.
+    struct TimeSeriesRow
+    {
+      double step, time, strain, P, mu, phi, kinetic_energy, rotational_energy, height, gamma_dot, I;
+    };
+
+    constexpr const char *time_series_header =
+      "step,time,strain,P,mu,phi,kinetic_energy,rotational_energy,height,gamma_dot,I";
+
+    TimeSeriesRow measure(const Scene &s)
+    {
+      const auto [lo, hi] = profile_bounds(s);
+      const auto sums     = sample_bins(s, 1, lo, hi);
+      const auto v        = evaluate_bins(sums, s.geometry, s.mean_diameter, s.density)[0];
+      TimeSeriesRow r{};
+      r.step   = static_cast<double>(s.sim.step);
+      r.time   = s.sim.time;
+      r.strain = scene_strain(s);
+      r.P      = v.P;
+      r.mu     = v.mu;
+      r.phi    = v.phi;
+      const auto &p = s.sim.particles;
+      for (std::size_t i = 0; i < p.size(); ++i)
+        if (p.is_free(i))
+          {
+            r.kinetic_energy += 0.5 * p.mass[i] * norm_square(p.velocity[i]);
+            r.rotational_energy += 0.5 / p.inv_inertia[i] * norm_square(p.omega[i]);
+          }
+      r.height    = hi - lo;
+      r.gamma_dot = scene_shear_rate(s);
+      r.I         = std::abs(r.gamma_dot) * s.mean_diameter / std::sqrt(r.P / s.density);
+      return r;
+    }
+
+    const char *scene_name(SceneType t)
+    {
+      switch (t)
+        {
+          case SceneType::simple_shear: return "simple-shear";
+          case SceneType::plane_shear_gravity: return "plane-shear-gravity";
+          case SceneType::annular: return "annular";
+          case SceneType::lammps_data: return "lammps-data";
+          case SceneType::lammps_dump: return "lammps-dump";
+        }
+      return "";
+    }
+
+    constexpr std::uint64_t run_magic = 0x4e55524d454447ull;
+
+    void write_run_checkpoint(const std::string &path, const Scene &s,
+                              const ProfileAccumulator &profile,
+                              const std::vector<TimeSeriesRow> &rows,
+                              const std::vector<std::pair<double, std::string>> &snapshots)
+    {
+      // Written beside the target and renamed over it: a crash leaves the
+      // previous checkpoint intact.
+      const std::string tmp = path + ".tmp";
+      {
+        std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+        if (!out)
+          throw core::InputError("Checkpoint/File: cannot write " + tmp);
+        out.write(reinterpret_cast<const char *>(&run_magic), sizeof(run_magic));
+        s.sim.write_checkpoint(out);
+        profile.write(out);
+        const std::uint64_t n = rows.size();
+        out.write(reinterpret_cast<const char *>(&n), sizeof(n));
+        out.write(reinterpret_cast<const char *>(rows.data()), n * sizeof(TimeSeriesRow));
+        const std::uint64_t m = snapshots.size();
+        out.write(reinterpret_cast<const char *>(&m), sizeof(m));
+        for (const auto &[t, name] : snapshots)
+          {
+            const std::uint64_t len = name.size();
+            out.write(reinterpret_cast<const char *>(&t), sizeof(t));
+            out.write(reinterpret_cast<const char *>(&len), sizeof(len));
+            out.write(name.data(), len);
+          }
+        out.flush();
+        if (!out)
+          throw core::InputError("Checkpoint/File: cannot write " + tmp);
+      }
+      std::error_code ec;
+      std::filesystem::rename(tmp, path, ec);
+      if (ec)
+        throw core::InputError("Checkpoint/File: cannot rename " + tmp + ": " + ec.message());
+    }
+
+    void read_run_checkpoint(const std::string &path, Scene &s, ProfileAccumulator &profile,
+                             std::vector<TimeSeriesRow> &rows,
+                             std::vector<std::pair<double, std::string>> &snapshots)
+    {
+      std::ifstream in(path, std::ios::binary);
+      if (!in)
+        throw core::InputError("Checkpoint/File: cannot open " + path);
+      try
+        {
+          std::uint64_t m = 0;
+          in.read(reinterpret_cast<char *>(&m), sizeof(m));
+          if (!in || m != run_magic)
+            throw core::InputError("not a granulo DEM run checkpoint");
+          const std::size_t n_particles = s.sim.particles.size();
+          s.sim.read_checkpoint(in);
+          if (s.sim.particles.size() != n_particles)
+            throw core::InputError("it holds " + std::to_string(s.sim.particles.size()) +
+                                   " particles, the parameter file gives " +
+                                   std::to_string(n_particles));
+          profile.read(in);
+          std::uint64_t n = 0;
+          in.read(reinterpret_cast<char *>(&n), sizeof(n));
+          rows.resize(n);
+          in.read(reinterpret_cast<char *>(rows.data()), n * sizeof(TimeSeriesRow));
+          std::uint64_t k = 0;
+          in.read(reinterpret_cast<char *>(&k), sizeof(k));
+          snapshots.resize(k);
+          for (auto &[t, name] : snapshots)
+            {
+              std::uint64_t len = 0;
+              in.read(reinterpret_cast<char *>(&t), sizeof(t));
+              in.read(reinterpret_cast<char *>(&len), sizeof(len));
+              name.resize(len);
+              in.read(name.data(), len);
+            }
+          if (!in)
+            throw core::InputError("truncated");
+        }
+      catch (const core::InputError &e)
+        {
+          throw core::InputError("Checkpoint/File: " + path + ": " + e.what());
+        }
+    }
+
+    std::string hex(std::uint64_t h)
+    {
+      char buf[17];
+      std::snprintf(buf, sizeof(buf), "%016llx", static_cast<unsigned long long>(h));
+      return buf;
+    }
+
+    void write_time_series(const std::string &file, const std::vector<TimeSeriesRow> &rows)
+    {
+      std::ofstream out(file);
+      if (!out)
+        throw core::InputError("cannot write " + file);
+      out << time_series_header << '\n' << std::setprecision(12);
+      for (const auto &r : rows)
+        out << static_cast<long long>(r.step) << ',' << r.time << ',' << r.strain << ',' << r.P
+            << ',' << r.mu << ',' << r.phi << ',' << r.kinetic_energy << ','
+            << r.rotational_energy << ',' << r.height << ',' << r.gamma_dot << ',' << r.I << '\n';
+    }
+
+    /// LAMMPS dump: every frame is one sample of the steady window.
+    void coarse_grain_dump(const RunParameters &prm, const core::StagedOutputDirectory &out,
+                           std::ostream &log)
+    {
+      const auto frames = read_lammps_dump(prm.dump_file, prm.density, prm.frozen_type);
+      ProfileAccumulator profile(prm.n_bins, prm.n_blocks);
+      Scene              s;
+      s.type     = SceneType::lammps_dump;
+      s.density  = prm.density;
+      s.geometry = {false, prm.gradient_axis, prm.flow_axis, 0, 0};
+      std::vector<TimeSeriesRow> rows;
+      for (std::size_t k = 0; k < frames.size(); ++k)
+        {
+          const auto &f      = frames[k];
+          s.sim.particles    = f.particles;
+          s.sim.box          = f.box;
+          s.atom_stress      = f.atom_stress.empty() ? nullptr : &f.atom_stress;
+          const int g        = prm.gradient_axis;
+          s.fixed_lo         = f.box.lo[g];
+          s.fixed_hi         = f.box.lo[g] + f.box.length[g];
+          s.bin_span         = f.box.volume() / f.box.length[g];
+          double dsum = 0, n = 0;
+          for (std::size_t i = 0; i < f.particles.size(); ++i)
+            if (f.particles.is_free(i))
+              {
+                dsum += 2 * f.particles.radius[i];
+                n += 1;
+              }
+          s.mean_diameter = dsum / n;
+          profile.add(static_cast<unsigned int>(k * prm.n_blocks / frames.size()),
+                      sample_bins(s, prm.n_bins, s.fixed_lo, s.fixed_hi));
+          auto r = measure(s);
+          r.step = static_cast<double>(f.timestep);
+          rows.push_back(r);
+        }
+      profile.write_csv(out.file("profile.csv"), s.geometry, s.mean_diameter, s.density);
+      write_time_series(out.file("timeseries.csv"), rows);
+      nlohmann::json j;
+      j["scene"]    = "lammps-dump";
+      j["frames"]   = frames.size();
+      j["contact_stress"] = s.atom_stress ? "per-atom stress columns" : "absent (kinetic only)";
+      std::ofstream(out.file("summary.json")) << j.dump(2) << '\n';
+      log << "granulo dem: coarse-grained " << frames.size() << " frames of " << prm.dump_file
+          << '\n';
+    }
+  } // namespace
+
+  std::string checkpoint_path(const RunParameters &prm)
+  {
+    if (!prm.checkpoint_file.empty())
+      return prm.checkpoint_file;
+    std::string d = prm.output_directory;
+    while (d.size() > 1 && d.back() == '/')
+      d.pop_back();
+    return d + ".checkpoint";
+  }
+
+  bool run_dem(const RunParameters &prm, const core::StagedOutputDirectory &out,
+               std::ostream &log)
+  {
+    if (prm.threads > 0)
+      omp_set_num_threads(static_cast<int>(prm.threads));
+    if (prm.scene == SceneType::lammps_dump)
+      {
+        coarse_grain_dump(prm, out, log);
+        return true;
+      }
+
+    const auto wall_start = std::chrono::steady_clock::now();
+    Scene      s          = build_scene(prm);
+    auto      &sim        = s.sim;
+    ProfileAccumulator                          profile(prm.n_bins, prm.n_blocks);
+    std::vector<TimeSeriesRow>                  rows;
+    std::vector<std::pair<double, std::string>> snapshots;
+    if (prm.restart)
+      read_run_checkpoint(checkpoint_path(prm), s, profile, rows, snapshots);
+    else
+      rows.push_back(measure(s));
+
+    const std::int64_t n_steps = static_cast<std::int64_t>(prm.n_steps);
+    // Samples of the steady window: steps > start that are multiples of the
+    // interval; each goes to block (index * n_blocks / n_samples).
+    const std::int64_t start    = static_cast<std::int64_t>(std::ceil(prm.averaging_start * n_steps));
+    const std::int64_t interval = std::max(1u, prm.sample_interval);
+    const std::int64_t first    = (start / interval + 1) * interval;
+    const std::int64_t n_samples = first <= n_steps ? (n_steps - first) / interval + 1 : 0;
+
+    const std::int64_t start_step   = sim.step;
+    auto               last_report  = std::chrono::steady_clock::now();
+    std::filesystem::create_directories(out.file("snapshots"));
+
+    auto snapshot = [&]() {
+      std::ostringstream name;
+      name << "snapshots/particles_" << std::setw(9) << std::setfill('0') << sim.step << ".vtp";
+      write_vtp(out.file(name.str()), sim.particles);
+      snapshots.emplace_back(sim.time, name.str());
+    };
+    if (prm.snapshot_interval > 0 && !prm.restart)
+      snapshot();
+
+    while (sim.step < n_steps)
+      {
+        sim.advance();
+        update_scene_controls(s);
+        const std::int64_t k = sim.step;
+        if (prm.time_series_interval > 0 && k % prm.time_series_interval == 0)
+          rows.push_back(measure(s));
+        if (k >= first && (k - first) % interval == 0 && n_samples > 0)
+          {
+            const auto [lo, hi] = profile_bounds(s);
+            const auto block    = static_cast<unsigned int>((k - first) / interval * prm.n_blocks / n_samples);
+            profile.add(block, sample_bins(s, prm.n_bins, lo, hi));
+          }
+        if (prm.snapshot_interval > 0 && k % prm.snapshot_interval == 0)
+          snapshot();
+        if (prm.checkpoint_interval > 0 && k % static_cast<std::int64_t>(prm.checkpoint_interval) == 0)
+          write_run_checkpoint(checkpoint_path(prm), s, profile, rows, snapshots);
+        if (prm.stop_after_step >= 0 && k >= prm.stop_after_step)
+          {
+            write_run_checkpoint(checkpoint_path(prm), s, profile, rows, snapshots);
+            log << "granulo dem: stopped at step " << k << "; checkpoint " << checkpoint_path(prm)
+                << '\n';
+            return false;
+          }
+        if (prm.progress_interval > 0 && (k & 63) == 0)
+          {
+            const auto   now = std::chrono::steady_clock::now();
+            const double since = std::chrono::duration<double>(now - last_report).count();
+            if (since >= prm.progress_interval)
+              {
+                const double elapsed = std::chrono::duration<double>(now - wall_start).count();
+                const double rate    = (k - start_step) / elapsed;
+                log << "granulo dem: step " << k << "/" << n_steps << "  t = " << std::setprecision(4)
+                    << sim.time << " s  strain " << scene_strain(s) << "  " << std::setprecision(3)
+                    << rate << " steps/s  ETA " << std::setprecision(3) << (n_steps - k) / rate
+                    << " s" << std::endl;
+                last_report = now;
+              }
+          }
+      }
+
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+    profile.write_csv(out.file("profile.csv"), s.geometry, s.mean_diameter, s.density);
+    write_time_series(out.file("timeseries.csv"), rows);
+    if (!snapshots.empty())
+      write_pvd(out.file("particles.pvd"), snapshots);
+
+    // Steady means of the time series after the averaging start.
+    std::vector<double> P, mu, phi, I, gd;
+    for (const auto &r : rows)
+      if (r.step > start)
+        {
+          P.push_back(r.P);
+          mu.push_back(r.mu);
+          phi.push_back(r.phi);
+          I.push_back(r.I);
+          gd.push_back(r.gamma_dot);
+        }
+    std::size_t n_free = 0;
+    for (std::size_t i = 0; i < sim.particles.size(); ++i)
+      n_free += sim.particles.is_free(i);
+    nlohmann::json j;
+    j["scene"]             = scene_name(prm.scene);
+    j["n_particles"]       = n_free;
+    j["n_wall_particles"]  = sim.particles.size() - n_free;
+    j["n_steps"]           = n_steps;
+    j["time_step"]         = prm.time_step;
+    j["contact_time"]      = sim.contact_time();
+    j["steps_per_contact"] = sim.contact_time() / prm.time_step;
+    j["mean_diameter"]     = s.mean_diameter;
+    j["averaging_from_step"] = start;
+    j["threads"]           = omp_get_max_threads();
+    j["wall_time_s"]       = wall;
+    j["particle_steps_per_second"] = wall > 0 ? sim.particles.size() * double(n_steps - start_step) / wall : 0.0;
+    j["neighbor_list_builds"] = sim.neighbors.n_builds;
+    j["state_hash"]        = hex(sim.state_hash());
+    j["final_strain"]      = scene_strain(s);
+    auto put = [&](const char *name, const std::vector<double> &v) {
+      const auto m = block_mean(v, prm.n_blocks);
+      j["steady"][name] = {{"mean", m.mean}, {"error", m.error}, {"samples", v.size()}};
+    };
+    put("P", P);
+    put("mu", mu);
+    put("phi", phi);
+    put("I", I);
+    put("gamma_dot", gd);
+    std::ofstream(out.file("summary.json")) << j.dump(2) << '\n';
+    log << "granulo dem: " << n_steps - start_step << " steps in " << std::setprecision(4) << wall
+        << " s; steady mu = " << j["steady"]["mu"]["mean"].get<double>() << " +- "
+        << j["steady"]["mu"]["error"].get<double>() << ", phi = "
+        << j["steady"]["phi"]["mean"].get<double>() << " +- "
+        << j["steady"]["phi"]["error"].get<double>() << '\n';
+    return true;
+  }
+} // namespace granulo::dem

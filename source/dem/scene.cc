@@ -1,0 +1,484 @@
+// Scene construction: packings, rough walls of frozen spheres, controls.
+
+#include <granulo/core/input_error.h>
+#include <granulo/dem/lammps_io.h>
+#include <granulo/dem/scene.h>
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+#include <sstream>
+
+namespace granulo::dem
+{
+  namespace
+  {
+    std::string fmt(double v)
+    {
+      std::ostringstream s;
+      s << v;
+      return s.str();
+    }
+
+    [[noreturn]] void fail(const RunParameters &prm, const std::string &entry,
+                           const std::string &message)
+    {
+      throw core::InputError(prm.prm_file + ": " + entry + ": " + message);
+    }
+
+    /// Uniform double in [0,1) from the raw generator: the same sequence on
+    /// every platform (std::uniform_real_distribution is not specified).
+    double uniform(std::mt19937_64 &rng)
+    {
+      return static_cast<double>(rng() >> 11) * 0x1.0p-53;
+    }
+
+    /// Diameters of the mobile spheres, in random order.
+    std::vector<double> make_diameters(const RunParameters &prm, std::mt19937_64 &rng)
+    {
+      const unsigned int  n = prm.n_particles;
+      std::vector<double> d(n, prm.small_diameter);
+      if (prm.sizes == SizeDistribution::bidisperse)
+        {
+          // Number fraction of large spheres from their volume fraction.
+          const double f  = prm.large_volume_fraction;
+          const double nl = f / std::pow(prm.large_diameter, 3);
+          const double ns = (1 - f) / std::pow(prm.small_diameter, 3);
+          const auto   n_large = static_cast<unsigned int>(std::lround(n * nl / (nl + ns)));
+          for (unsigned int k = 0; k < n_large; ++k)
+            d[k] = prm.large_diameter;
+          for (unsigned int k = n; k > 1; --k) // Fisher–Yates
+            std::swap(d[k - 1], d[rng() % k]);
+        }
+      else if (prm.sizes == SizeDistribution::polydisperse)
+        for (auto &x : d)
+          x = prm.small_diameter + (prm.large_diameter - prm.small_diameter) * uniform(rng);
+      return d;
+    }
+
+    double solid_volume(const std::vector<double> &d)
+    {
+      double v = 0;
+      for (double x : d)
+        v += M_PI / 6 * x * x * x;
+      return v;
+    }
+
+    double mean(const std::vector<double> &d)
+    {
+      double s = 0;
+      for (double x : d)
+        s += x;
+      return s / d.size();
+    }
+
+    /// Random sequential insertion without overlap (against the spheres
+    /// already in @p p too, walls included), largest spheres first.
+    /// @p inside draws a candidate centre for a sphere of radius r.
+    template <class Draw>
+    void insert_randomly(Particles &p, const Box &box, std::vector<double> diameters,
+                         double density, Draw &&draw,
+                         const RunParameters &prm)
+    {
+      std::stable_sort(diameters.begin(), diameters.end(), std::greater<double>());
+      const double d_max = std::max(diameters.empty() ? 0.0 : diameters[0],
+                                    p.size() ? *std::max_element(p.radius.begin(), p.radius.end()) * 2 : 0.0);
+      // Bucket grid over the bounding box of the insertion region.
+      Vec3 lo = box.lo, len = box.length;
+      int  n[3];
+      for (int k = 0; k < 3; ++k)
+        n[k] = std::max(1, static_cast<int>(len[k] / d_max));
+      std::vector<std::vector<std::uint32_t>> cells(static_cast<std::size_t>(n[0]) * n[1] * n[2]);
+      auto cell_coord = [&](int k, double x) {
+        int c = static_cast<int>(std::floor((x - lo[k]) / len[k] * n[k]));
+        return box.periodic[k] ? ((c % n[k]) + n[k]) % n[k] : std::clamp(c, 0, n[k] - 1);
+      };
+      auto cell_index = [&](int a, int b, int c) { return (static_cast<std::size_t>(c) * n[1] + b) * n[0] + a; };
+      auto insert_in_cells = [&](std::uint32_t i) {
+        const Vec3 &x = p.position[i];
+        cells[cell_index(cell_coord(0, x.x), cell_coord(1, x.y), cell_coord(2, x.z))].push_back(i);
+      };
+      for (std::uint32_t i = 0; i < p.size(); ++i)
+        insert_in_cells(i);
+
+      for (double d : diameters)
+        {
+          const double r = 0.5 * d;
+          bool         placed = false;
+          for (int attempt = 0; attempt < 200000 && !placed; ++attempt)
+            {
+              const Vec3 x = draw(r);
+              bool       ok = true;
+              int        c[3] = {cell_coord(0, x.x), cell_coord(1, x.y), cell_coord(2, x.z)};
+              for (int dz = -1; dz <= 1 && ok; ++dz)
+                for (int dy = -1; dy <= 1 && ok; ++dy)
+                  for (int dx = -1; dx <= 1 && ok; ++dx)
+                    {
+                      int e[3] = {c[0] + dx, c[1] + dy, c[2] + dz};
+                      bool skip = false;
+                      for (int k = 0; k < 3; ++k)
+                        {
+                          if (box.periodic[k])
+                            e[k] = ((e[k] % n[k]) + n[k]) % n[k];
+                          else if (e[k] < 0 || e[k] >= n[k])
+                            skip = true;
+                        }
+                      if (skip)
+                        continue;
+                      for (std::uint32_t j : cells[cell_index(e[0], e[1], e[2])])
+                        {
+                          Vec3 s = x - p.position[j];
+                          for (int k = 0; k < 3; ++k)
+                            if (box.periodic[k])
+                              s[k] -= std::nearbyint(s[k] / len[k]) * len[k];
+                          const double rr = r + p.radius[j];
+                          if (norm_square(s) < rr * rr)
+                            {
+                              ok = false;
+                              break;
+                            }
+                        }
+                    }
+              if (ok)
+                {
+                  p.add(x, d, density, 1);
+                  insert_in_cells(static_cast<std::uint32_t>(p.size() - 1));
+                  placed = true;
+                }
+            }
+          if (!placed)
+            fail(prm, "Particles/Initial solid fraction",
+                 "random insertion failed; use a lower initial solid fraction or a larger cell");
+        }
+      // Ids in insertion order, walls first.
+      for (std::size_t i = 0; i < p.size(); ++i)
+        p.id[i] = static_cast<std::int64_t>(i) + 1;
+    }
+
+    /// A rough plane of frozen spheres (diameter d) at height y, on a square
+    /// lattice that fits the periodic x and z lengths, with random height
+    /// jitter of a quarter diameter.
+    void add_rough_plane(Particles &p, const Box &box, double y, double d, double density,
+                         int group, std::mt19937_64 &rng)
+    {
+      const int nx = std::max(1, static_cast<int>(std::lround(box.length.x / d)));
+      const int nz = std::max(1, static_cast<int>(std::lround(box.length.z / d)));
+      for (int a = 0; a < nx; ++a)
+        for (int c = 0; c < nz; ++c)
+          p.add({box.lo.x + (a + 0.5) * box.length.x / nx,
+                 y + 0.25 * d * (uniform(rng) - 0.5),
+                 box.lo.z + (c + 0.5) * box.length.z / nz},
+                d, density, 2, group);
+    }
+
+    /// A cylinder of frozen spheres of diameter d, centres at radius R,
+    /// rows along z offset by half a spacing (rough but without gaps).
+    void add_cylinder(Particles &p, const Box &box, double R, double d, double density,
+                      int group)
+    {
+      const int n_theta = std::max(3, static_cast<int>(std::lround(2 * M_PI * R / d)));
+      const int n_z     = std::max(1, static_cast<int>(std::lround(box.length.z / d)));
+      for (int c = 0; c < n_z; ++c)
+        for (int a = 0; a < n_theta; ++a)
+          {
+            const double t = 2 * M_PI * (a + 0.5 * (c % 2)) / n_theta;
+            p.add({R * std::cos(t), R * std::sin(t), box.lo.z + (c + 0.5) * box.length.z / n_z},
+                  d, density, 2, group);
+          }
+    }
+
+    void check_box(const Scene &s, const RunParameters &prm, double skin)
+    {
+      double d_max = 0;
+      for (double r : s.sim.particles.radius)
+        d_max = std::max(d_max, 2 * r);
+      const double range = d_max + skin;
+      for (int k = 0; k < 3; ++k)
+        if (s.sim.box.periodic[k] && s.sim.box.length[k] < 2 * range)
+          fail(prm, "box", std::string("periodic length along ") + "xyz"[k] + " is " +
+                             fmt(s.sim.box.length[k]) + " m, smaller than two diameters plus skin (" +
+                             fmt(2 * range) + " m)");
+    }
+
+    void check_time_step(const Scene &s, const RunParameters &prm)
+    {
+      const double tc = s.sim.contact_time();
+      if (tc <= 0)
+        fail(prm, "Contact", "overdamped contact: no finite contact time");
+      if (tc / prm.time_step < prm.min_steps_per_contact)
+        fail(prm, "Integration/Time step",
+             fmt(prm.time_step) + " s resolves the contact time " + fmt(tc) + " s with only " +
+               fmt(tc / prm.time_step) + " steps (need at least " + fmt(prm.min_steps_per_contact) +
+               ", Integration/Minimum steps per contact)");
+    }
+
+    void check_overlaps(Scene &s, const RunParameters &prm)
+    {
+      const auto &sim = s.sim;
+      const auto &p   = sim.particles;
+      const auto &nl  = sim.neighbors;
+      const auto  img = sim.images();
+      for (std::uint32_t i = 0; i + 1 < nl.first.size(); ++i)
+        for (std::uint32_t q = nl.first[i]; q < nl.first[i + 1]; ++q)
+          {
+            const std::uint32_t j  = nl.partner[q];
+            const double        rr = p.radius[i] + p.radius[j];
+            const double        ov = rr - norm(pair_separation(p, nl, img, i, q));
+            if (ov > prm.overlap_tolerance * 2 * std::min(p.radius[i], p.radius[j]))
+              fail(prm, "Particles/Overlap tolerance",
+                   "initial packing: spheres " + std::to_string(p.id[i]) + " and " +
+                     std::to_string(p.id[j]) + " overlap by " + fmt(ov) + " m (" +
+                     fmt(ov / (2 * std::min(p.radius[i], p.radius[j]))) + " diameters)");
+          }
+    }
+  } // namespace
+
+  Scene build_scene(const RunParameters &prm)
+  {
+    Scene s;
+    s.type     = prm.scene;
+    s.density  = prm.density;
+    auto &sim  = s.sim;
+    sim.contact   = prm.contact;
+    sim.time_step = prm.time_step;
+    sim.gravity   = prm.gravity;
+    std::mt19937_64 rng(prm.random_seed);
+    const double    d_large = prm.sizes == SizeDistribution::mono ? prm.small_diameter : prm.large_diameter;
+    double          skin    = prm.skin * d_large;
+
+    if (prm.sizes != SizeDistribution::mono && prm.large_diameter < prm.small_diameter)
+      fail(prm, "Particles/Large diameter", "must not be smaller than Small diameter");
+
+    switch (prm.scene)
+      {
+        case SceneType::simple_shear:
+          {
+            const auto d = make_diameters(prm, rng);
+            s.mean_diameter = mean(d);
+            Box &box        = sim.box;
+            box.periodic    = {{true, true, true}};
+            box.lees_edwards = true;
+            box.length.x    = prm.box_x_diameters * s.mean_diameter;
+            box.length.z    = prm.box_z_diameters * s.mean_diameter;
+            box.length.y    = solid_volume(d) / (prm.initial_solid_fraction * box.length.x * box.length.z);
+            const double rate = prm.impose_inertial_number ?
+                                  prm.inertial_number * std::sqrt(prm.pressure / prm.density) / s.mean_diameter :
+                                  prm.shear_rate;
+            box.shear_rate = rate;
+            insert_randomly(sim.particles, box, d, prm.density,
+                            [&](double) {
+                              return Vec3{box.length.x * uniform(rng), box.length.y * uniform(rng),
+                                          box.length.z * uniform(rng)};
+                            },
+                            prm);
+            // Start from the affine shear profile.
+            for (std::size_t i = 0; i < sim.particles.size(); ++i)
+              sim.particles.velocity[i].x = rate * (sim.particles.position[i].y - 0.5 * box.length.y);
+            sim.servo.active                  = true;
+            sim.servo.control.target_pressure = prm.pressure;
+            sim.servo.control.gain_rate =
+              prm.servo_gain * s.mean_diameter / (prm.contact.normal_stiffness * prm.time_step);
+            sim.servo.control.max_rate = prm.servo_max_rate * rate;
+            s.geometry = {false, 1, 0, 0, 0};
+            s.bin_span = box.length.x * box.length.z;
+            break;
+          }
+        case SceneType::plane_shear_gravity:
+          {
+            const auto d = make_diameters(prm, rng);
+            s.mean_diameter = mean(d);
+            const double dw = prm.small_diameter;
+            Box &box        = sim.box;
+            box.periodic    = {{true, false, true}};
+            box.length.x    = prm.plane_x_diameters * s.mean_diameter;
+            box.length.z    = prm.plane_z_diameters * s.mean_diameter;
+            const double fill = solid_volume(d) / (prm.initial_solid_fraction * box.length.x * box.length.z);
+            box.length.y      = fill + 2 * dw;
+            sim.walls.resize(2);
+            s.bottom_wall = 0;
+            s.top_wall    = 1;
+            add_rough_plane(sim.particles, box, 0.0, dw, prm.density, 0, rng);
+            add_rough_plane(sim.particles, box, fill + 1.5 * dw, dw, prm.density, 1, rng);
+            WallGroup &top      = sim.walls[1];
+            top.velocity        = {prm.plate_velocity, 0, 0};
+            top.load_controlled = true;
+            top.target_pressure = prm.pressure;
+            top.load_area       = box.length.x * box.length.z;
+            top.max_speed       = std::abs(prm.plate_velocity);
+            insert_randomly(sim.particles, box, d, prm.density,
+                            [&](double r) {
+                              return Vec3{box.length.x * uniform(rng),
+                                          0.5 * dw + r + (fill + 0.5 * dw - 2 * r) * uniform(rng),
+                                          box.length.z * uniform(rng)};
+                            },
+                            prm);
+            s.geometry = {false, 1, 0, 0, 0};
+            s.bin_span = box.length.x * box.length.z;
+            break;
+          }
+        case SceneType::annular:
+          {
+            const auto d = make_diameters(prm, rng);
+            s.mean_diameter = mean(d);
+            const double dw = prm.small_diameter;
+            if (prm.outer_radius <= prm.inner_radius + 4 * d_large)
+              fail(prm, "Annular/Outer radius", "must exceed Inner radius by at least four diameters");
+            // Height from the number of spheres at a final packing of 0.6
+            // between the walls.
+            const double r_in = prm.inner_radius + 0.5 * dw, r_out = prm.outer_radius - 0.5 * dw;
+            const double H    = solid_volume(d) / (0.6 * M_PI * (r_out * r_out - r_in * r_in));
+            Box &box          = sim.box;
+            box.periodic      = {{false, false, true}};
+            box.lo            = {-prm.outer_radius, -prm.outer_radius, 0};
+            box.length        = {2 * prm.outer_radius, 2 * prm.outer_radius, H};
+            // Start loose: the outer wall is further out and its servo
+            // compacts the packing.
+            const double r_start =
+              std::sqrt(r_in * r_in + solid_volume(d) / (prm.initial_solid_fraction * M_PI * H));
+            const double R_start = r_start + 0.5 * dw;
+            sim.walls.resize(2);
+            s.inner_wall = 0;
+            s.outer_wall = 1;
+            add_cylinder(sim.particles, box, prm.inner_radius, dw, prm.density, 0);
+            add_cylinder(sim.particles, box, R_start, dw, prm.density, 1);
+            sim.walls[0].motion           = WallGroup::Motion::rotating;
+            sim.walls[0].angular_velocity = prm.inner_angular_velocity;
+            sim.walls[0].radius           = prm.inner_radius;
+            WallGroup &outer              = sim.walls[1];
+            outer.motion                  = WallGroup::Motion::radial_servo;
+            outer.radius                  = R_start;
+            outer.height                  = H;
+            outer.servo.target_pressure   = prm.pressure;
+            outer.servo.gain_rate = prm.servo_gain * s.mean_diameter / (prm.contact.normal_stiffness * prm.time_step);
+            outer.servo.max_rate  = prm.servo_max_rate * prm.inner_angular_velocity;
+            s.outer_radius_final  = prm.outer_wall_servo ? 0 : prm.outer_radius;
+            if (H < 2 * (d_large + skin))
+              fail(prm, "Particles/Number of particles",
+                   "annular cell height " + fmt(H) + " m (from the number of spheres) is smaller "
+                   "than two diameters plus skin");
+            box.length.x = box.length.y = 2 * R_start + 2 * dw;
+            box.lo.x = box.lo.y = -R_start - dw;
+            insert_randomly(sim.particles, box, d, prm.density,
+                            [&](double r) {
+                              const double a = prm.inner_radius + 0.5 * dw + r, b = R_start - 0.5 * dw - r;
+                              const double rr = std::sqrt(a * a + (b * b - a * a) * uniform(rng));
+                              const double t  = 2 * M_PI * uniform(rng);
+                              return Vec3{rr * std::cos(t), rr * std::sin(t), H * uniform(rng)};
+                            },
+                            prm);
+            s.geometry = {true, 1, 0, 0, 0};
+            s.bin_span = H;
+            break;
+          }
+        case SceneType::lammps_data:
+          {
+            read_lammps_data(prm.data_file, sim.particles, sim.box, prm.frozen_type);
+            sim.box.periodic = prm.periodic;
+            if (sim.particles.size() == 0)
+              fail(prm, "LAMMPS/Data file", "no atoms");
+            bool any_frozen = false;
+            double d_sum = 0, n_free = 0, r_max = 0;
+            for (std::size_t i = 0; i < sim.particles.size(); ++i)
+              {
+                any_frozen |= !sim.particles.is_free(i);
+                r_max = std::max(r_max, sim.particles.radius[i]);
+                if (sim.particles.is_free(i))
+                  {
+                    d_sum += 2 * sim.particles.radius[i];
+                    n_free += 1;
+                  }
+              }
+            if (any_frozen)
+              sim.walls.resize(1);
+            s.mean_diameter = n_free > 0 ? d_sum / n_free : 2 * r_max;
+            skin            = prm.skin * 2 * r_max;
+            s.geometry      = {false, prm.gradient_axis, prm.flow_axis, 0, 0};
+            const int g     = prm.gradient_axis;
+            s.fixed_lo      = sim.box.lo[g];
+            s.fixed_hi      = sim.box.lo[g] + sim.box.length[g];
+            s.bin_span      = sim.box.volume() / sim.box.length[g];
+            break;
+          }
+        case SceneType::lammps_dump:
+          fail(prm, "Scene", "lammps-dump is coarse-grained frame by frame, not built as a scene");
+      }
+
+    check_box(s, prm, skin);
+    check_time_step(s, prm);
+    sim.initialize(skin);
+    check_overlaps(s, prm);
+    return s;
+  }
+
+  std::pair<double, double> profile_bounds(const Scene &s)
+  {
+    const auto &sim = s.sim;
+    switch (s.type)
+      {
+        case SceneType::simple_shear:
+          return {sim.box.lo.y, sim.box.lo.y + sim.box.length.y};
+        case SceneType::plane_shear_gravity:
+          {
+            // Between the mean centre heights of the two rough walls.
+            double y[2] = {0, 0}, n[2] = {0, 0};
+            for (std::size_t i = 0; i < sim.particles.size(); ++i)
+              {
+                const int g = sim.particles.wall_group[i];
+                if (g >= 0)
+                  {
+                    y[g] += sim.particles.position[i].y;
+                    n[g] += 1;
+                  }
+              }
+            return {y[0] / n[0], y[1] / n[1]};
+          }
+        case SceneType::annular:
+          return {sim.walls[0].radius, sim.walls[1].radius};
+        default:
+          return {s.fixed_lo, s.fixed_hi};
+      }
+  }
+
+  double scene_shear_rate(const Scene &s)
+  {
+    const auto [lo, hi] = profile_bounds(s);
+    switch (s.type)
+      {
+        case SceneType::simple_shear:
+          return s.sim.box.shear_rate;
+        case SceneType::plane_shear_gravity:
+          return s.sim.walls[1].velocity.x / (hi - lo);
+        case SceneType::annular:
+          return s.sim.walls[0].angular_velocity * lo / (hi - lo);
+        default:
+          return 0;
+      }
+  }
+
+  double scene_strain(const Scene &s)
+  {
+    switch (s.type)
+      {
+        case SceneType::simple_shear:
+          return s.sim.strain;
+        case SceneType::plane_shear_gravity:
+        case SceneType::annular:
+          return scene_shear_rate(s) * s.sim.time;
+        default:
+          return 0;
+      }
+  }
+
+  void update_scene_controls(Scene &s)
+  {
+    if (s.type == SceneType::annular && s.outer_radius_final > 0)
+      {
+        WallGroup &outer = s.sim.walls[1];
+        if (outer.motion == WallGroup::Motion::radial_servo && outer.radius <= s.outer_radius_final)
+          {
+            outer.motion   = WallGroup::Motion::translating;
+            outer.velocity = Vec3();
+          }
+      }
+  }
+} // namespace granulo::dem
