@@ -203,7 +203,7 @@ namespace granulo::fem
                       "Stop when the scaled residual (largest relative "
                       "Jacobi-scaled correction over all unknowns) is below "
                       "this [-].");
-    prm.declare_entry("Maximum iterations", "100", Integer(1),
+    prm.declare_entry("Maximum iterations", "200", Integer(1),
                       "Nonlinear iterations before the solve is declared "
                       "not converged (Picard counts sweeps).");
     prm.declare_entry("Line search", "true", Bool(),

@@ -1,3 +1,5 @@
 granulo_add_gtest(fem_tests
-  test_jacobian.cc)
+  test_rheology.cc
+  test_jacobian.cc
+  test_solutions.cc)
 target_link_libraries(fem_tests granulo_fem granulo_core)

@@ -109,7 +109,7 @@ namespace granulo::fem
     };
     Method       method         = Method::newton;
     double       tolerance      = 1e-10;
-    unsigned int max_iterations = 100;
+    unsigned int max_iterations = 200;
     bool         line_search    = true;
     bool         verbose        = true;
 

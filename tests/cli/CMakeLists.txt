@@ -1,0 +1,11 @@
+add_test(NAME cli.bad_input
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/bad_input.sh $<TARGET_FILE:granulo> ${PROJECT_SOURCE_DIR})
+add_test(NAME cli.example_couette_nonlocal
+         COMMAND $<TARGET_FILE:granulo> solve ${PROJECT_SOURCE_DIR}/prm/couette-1d-nonlocal.prm
+                 --set Output/Directory=${CMAKE_CURRENT_BINARY_DIR}/couette-nonlocal)
+add_test(NAME cli.example_couette_local
+         COMMAND $<TARGET_FILE:granulo> solve ${PROJECT_SOURCE_DIR}/prm/couette-1d-local.prm
+                 --set Output/Directory=${CMAKE_CURRENT_BINARY_DIR}/couette-local)
+add_test(NAME cli.example_plane_shear_gravity
+         COMMAND $<TARGET_FILE:granulo> solve ${PROJECT_SOURCE_DIR}/prm/plane-shear-gravity.prm
+                 --set Output/Directory=${CMAKE_CURRENT_BINARY_DIR}/plane-shear)
