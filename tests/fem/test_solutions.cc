@@ -170,12 +170,10 @@ TEST(Solutions, NonlocalCouetteMatchesIndependentReference)
         ++n;
       }
   EXPECT_GT(n, 100u);
-  // Measured 6.3e-6 at v/v_wall ~ 1e-10. It comes from the 3.7e-7 error in
-  // the wall stress ratio, which the tail amplifies and which falls only
-  // slowly with the mesh (the kink of g_loc at the yield radius lies inside
-  // a cell); the issue's target of 1e-6 is not met yet.
-  EXPECT_LT(max_rel, 1e-5);
+  // Issue 2 target: 1e-6 relative wherever v/v_wall >= 1e-10 with the
+  // bundled example (degree 4, 240 cells); measured 3.1e-7.
+  EXPECT_LT(max_rel, 1e-6);
   const double mu_fe =
     solver.wall_loads()["inner"] / (2 * M_PI * 0.06 * 0.06 * 1e4);
-  EXPECT_NEAR(mu_fe / ref.meta.at("mu_w"), 1., 5e-7);
+  EXPECT_NEAR(mu_fe / ref.meta.at("mu_w"), 1., 1e-7);
 }

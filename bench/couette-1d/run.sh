@@ -1,0 +1,42 @@
+#!/bin/bash
+# Error against the independent reference vs DoFs vs time for the default
+# non-local Couette case, degrees 1-4, and Newton vs Picard.
+#   bench/couette-1d/run.sh [build/bin/granulo]
+set -eu
+granulo=${1:-build/bin/granulo}
+here=$(cd "$(dirname "$0")/../.." && pwd)
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+prm="$here/prm/couette-1d-nonlocal.prm"
+ref="$here/validation/couette-1d/reference/default.csv"
+
+field() { /usr/bin/python3 -c "import json,sys; s=json.load(open('$1/summary.json')); print(s['$2'])"; }
+
+printf "%-6s %-6s %-7s %-6s %-11s %-11s %-12s\n" degree cells n_dofs iters solve_s process_s max_rel_err
+for degree in 1 2 3 4; do
+  for cells in 60 120 240 480; do
+    out="$work/d${degree}c${cells}"
+    start=$(date +%s.%N)
+    "$granulo" solve "$prm" --set "Discretization/Degree=$degree" \
+      --set "Discretization/Number of cells=$cells" \
+      --set "Nonlinear solver/Verbose=false" --set "Output/Directory=$out" > /dev/null
+    end=$(date +%s.%N)
+    err=$(/usr/bin/python3 "$here/validation/couette-1d/plot_comparison.py" "$out" "$ref" \
+          --png "$work/x.png" 2>/dev/null | sed -n 's/^max relative error v_theta = \([^ ]*\).*/\1/p')
+    printf "%-6s %-6s %-7s %-6s %-11.4f %-11.3f %-12s\n" "$degree" "$cells" \
+      "$(field "$out" n_dofs)" "$(field "$out" newton_iterations)" \
+      "$(field "$out" wall_time_s)" "$(echo "$end - $start" | bc)" "$err"
+  done
+done
+
+echo
+printf "%-8s %-10s %-10s %-12s\n" method iterations solve_s final_residual
+for method in newton picard; do
+  out="$work/$method"
+  "$granulo" solve "$prm" --set "Nonlinear solver/Method=$method" \
+    --set "Nonlinear solver/Maximum iterations=5000" \
+    --set "Nonlinear solver/Verbose=false" --set "Output/Directory=$out" > /dev/null
+  printf "%-8s %-10s %-10.4f %-12s\n" "$method" "$(field "$out" newton_iterations)" \
+    "$(field "$out" wall_time_s)" \
+    "$(/usr/bin/python3 -c "import json; print('%.2e' % json.load(open('$out/summary.json'))['residual_history'][-1])")"
+done
