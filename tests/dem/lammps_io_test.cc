@@ -1,0 +1,71 @@
+// LAMMPS data and dump readers, and coarse-graining of a dump.
+
+#include <granulo/core/input_error.h>
+#include <granulo/dem/lammps_io.h>
+
+#include "run_helpers.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+using namespace granulo::dem;
+
+TEST(DemLammpsIo, ReadsSphereDataFileWithVelocities)
+{
+  Particles p;
+  Box       box;
+  read_lammps_data(std::string(GRANULO_DEM_TEST_DATA) + "/four_spheres.data", p, box, 2);
+  ASSERT_EQ(p.size(), 4u);
+  EXPECT_DOUBLE_EQ(box.length.x, 0.02);
+  EXPECT_EQ(p.id[1], 2);
+  EXPECT_DOUBLE_EQ(p.radius[1], 0.0015);
+  // LAMMPS: mass = density * 4/3 pi r^3.
+  EXPECT_NEAR(p.mass[1], 2500 * 4.0 / 3.0 * M_PI * std::pow(0.0015, 3), 1e-18);
+  EXPECT_DOUBLE_EQ(p.velocity[1].y, 0.2);
+  EXPECT_DOUBLE_EQ(p.omega[0].z, 1.0);
+  // The frozen type is a wall: no velocity, infinite mass for contacts.
+  EXPECT_FALSE(p.is_free(2));
+  EXPECT_EQ(p.inv_mass[2], 0.0);
+  EXPECT_EQ(norm(p.velocity[2]), 0.0);
+}
+
+TEST(DemLammpsIo, UnreadableDataFileIsAnInputErrorNamingTheLine)
+{
+  Particles p;
+  Box       box;
+  EXPECT_THROW(read_lammps_data("/nonexistent/file.data", p, box, 2), granulo::core::InputError);
+  const std::string bad = test::scratch("bad.data");
+  std::ofstream(bad) << "title\n\n2 atoms\n0 1 xlo xhi\n0 1 ylo yhi\n0 1 zlo zhi\n\nAtoms # sphere\n\n1 1 oops\n";
+  try
+    {
+      read_lammps_data(bad, p, box, 2);
+      FAIL();
+    }
+  catch (const granulo::core::InputError &e)
+    {
+      EXPECT_NE(std::string(e.what()).find("bad.data:10"), std::string::npos) << e.what();
+    }
+}
+
+// Two frames with known velocities: the binned mean velocity is the average
+// over frames of the spheres in each bin (frozen type excluded).
+TEST(DemLammpsIo, DumpIsCoarseGrainedFrameByFrame)
+{
+  RunParameters prm;
+  prm.scene            = SceneType::lammps_dump;
+  prm.dump_file        = std::string(GRANULO_DEM_TEST_DATA) + "/two_frames.dump";
+  prm.gradient_axis    = 2;
+  prm.flow_axis        = 0;
+  prm.n_bins           = 2;
+  prm.n_blocks         = 2;
+  prm.output_directory = test::scratch("dump-cg");
+  ASSERT_TRUE(test::run(prm));
+  const auto v   = test::csv_column(prm.output_directory + "/profile.csv", "v_x");
+  const auto phi = test::csv_column(prm.output_directory + "/profile.csv", "phi");
+  ASSERT_EQ(v.size(), 2u);
+  EXPECT_NEAR(v[0], 0.1, 1e-12);
+  EXPECT_NEAR(v[1], 0.4, 1e-12);
+  const double bin_volume = 0.01 * 0.01 * 0.005;
+  EXPECT_NEAR(phi[0], 4.0 / 3.0 * M_PI * 1e-9 / bin_volume, 1e-9);
+}

@@ -1,0 +1,91 @@
+#ifndef GRANULO_TESTS_DEM_RUN_HELPERS_H
+#define GRANULO_TESTS_DEM_RUN_HELPERS_H
+
+#include <granulo/core/output_directory.h>
+#include <granulo/dem/run.h>
+
+#include <nlohmann/json.hpp>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace granulo::dem::test
+{
+  inline std::string scratch(const std::string &name)
+  {
+    const auto dir = std::filesystem::temp_directory_path() / "granulo-dem-tests";
+    std::filesystem::create_directories(dir);
+    return (dir / name).string();
+  }
+
+  inline std::string read_text(const std::string &file)
+  {
+    std::ifstream     in(file);
+    std::stringstream s;
+    s << in.rdbuf();
+    return s.str();
+  }
+
+  /// Run @p prm to completion into its output directory (committed).
+  inline bool run(const RunParameters &prm)
+  {
+    core::StagedOutputDirectory out(prm.output_directory);
+    std::ostringstream          log;
+    const bool                  done = run_dem(prm, out, log);
+    if (done)
+      out.commit();
+    return done;
+  }
+
+  inline nlohmann::json summary(const RunParameters &prm)
+  {
+    return nlohmann::json::parse(read_text(prm.output_directory + "/summary.json"));
+  }
+
+  /// Columns of a CSV file by header name.
+  inline std::vector<double> csv_column(const std::string &file, const std::string &name)
+  {
+    std::ifstream in(file);
+    std::string   line, cell;
+    std::getline(in, line);
+    std::stringstream  header(line);
+    int                index = -1, k = 0;
+    while (std::getline(header, cell, ','))
+      {
+        if (cell == name)
+          index = k;
+        ++k;
+      }
+    std::vector<double> values;
+    while (index >= 0 && std::getline(in, line))
+      {
+        std::stringstream row(line);
+        for (int c = 0; std::getline(row, cell, ','); ++c)
+          if (c == index)
+            values.push_back(std::stod(cell));
+      }
+    return values;
+  }
+
+  /// A small mono-disperse Lees–Edwards simple shear at I = 0.1.
+  inline RunParameters small_simple_shear(const std::string &name)
+  {
+    RunParameters p;
+    p.scene             = SceneType::simple_shear;
+    p.sizes             = SizeDistribution::mono;
+    p.n_particles       = 400;
+    p.n_steps           = 3000;
+    p.threads           = 1;
+    p.progress_interval = 0;
+    p.sample_interval   = 50;
+    p.time_series_interval = 50;
+    p.output_directory  = scratch(name);
+    p.checkpoint_file   = scratch(name + ".checkpoint");
+    return p;
+  }
+} // namespace granulo::dem::test
+
+#endif
