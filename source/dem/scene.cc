@@ -304,7 +304,9 @@ namespace granulo::dem
             top.load_controlled = true;
             top.target_pressure = prm.pressure;
             top.load_area       = box.length.x * box.length.z;
-            top.max_speed       = std::abs(prm.plate_velocity);
+            // Pressure-driven motion has the velocity scale sqrt(P/rho_p)
+            // (I = 1 over one diameter): bound the compaction speed by it.
+            top.max_speed = std::sqrt(prm.pressure / prm.density);
             insert_randomly(sim.particles, box, d, prm.density,
                             [&](double r) {
                               return Vec3{box.length.x * uniform(rng),
