@@ -15,3 +15,8 @@ add_library(granulo_dem STATIC
   command.cc)
 granulo_setup_target(granulo_dem)
 target_link_libraries(granulo_dem granulo_core nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX)
+
+# The time loop: full optimisation, and sqrt without the errno branch (it
+# changes nothing for the non-negative arguments it gets).
+set_source_files_properties(simulation.cc neighbor_list.cc
+  PROPERTIES COMPILE_OPTIONS "-O3;-fno-math-errno")

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <omp.h>
 
 namespace granulo::dem
 {
@@ -206,6 +207,9 @@ namespace granulo::dem
       }
 
     particles.permute(order);
+    std::vector<std::uint32_t> cell_of_sorted(n);
+    for (std::size_t k = 0; k < n; ++k)
+      cell_of_sorted[k] = cell_of[order[k]];
 
     const Vec3   L        = box.length;
     const double offset   = box.shear_offset;
@@ -220,6 +224,7 @@ namespace granulo::dem
       const int  cyi = grid.coordinate(1, xi.y);
       const int  czi = grid.coordinate(2, xi.z);
       const bool i_frozen = group[i] != free_particle;
+      const std::size_t own_cell = cell_of_sorted[i];
 
       auto axis_cells = [&](int k, int centre, int *cells) {
         int m = 0;
@@ -261,10 +266,16 @@ namespace granulo::dem
           for (int b = 0; b < n_z; ++b)
             for (int c = 0; c < n_x; ++c)
               {
+                // Particles are sorted by cell: cells before that of i hold
+                // only j < i, which this half list does not keep.
                 const std::size_t cell = grid.index(xs[c], ys[a], zs[b]);
-                for (std::uint32_t j = cell_start[cell]; j < cell_start[cell + 1]; ++j)
+                if (cell < own_cell)
+                  continue;
+                const std::uint32_t j_begin =
+                  cell == own_cell ? static_cast<std::uint32_t>(i + 1) : cell_start[cell];
+                for (std::uint32_t j = j_begin; j < cell_start[cell + 1]; ++j)
                   {
-                    if (j <= i || (i_frozen && group[j] != free_particle))
+                    if (i_frozen && group[j] != free_particle)
                       continue;
                     Vec3 d  = xi - pos[j];
                     int  nx = 0, ny = 0, nz = 0;
@@ -293,31 +304,60 @@ namespace granulo::dem
         }
     };
 
+    // One pass: each thread scans a contiguous range of particles into its
+    // own buffer; the buffers are concatenated in range order, so the list
+    // is the same for any number of threads.
     std::vector<std::uint32_t> &first = list.first;
     first.assign(n + 1, 0);
-#pragma omp parallel for schedule(static)
-    for (std::size_t i = 0; i < n; ++i)
+    std::vector<std::size_t> range_start;
+#pragma omp parallel
+    {
+#pragma omp single
       {
-        std::uint32_t count = 0;
-        visit(i, [&](std::uint32_t, int) { ++count; });
-        first[i + 1] = count;
+        const int nt = omp_get_num_threads();
+        list.scratch_partner.resize(nt);
+        list.scratch_image.resize(nt);
+        range_start.assign(nt + 1, 0);
+        for (int t = 0; t <= nt; ++t)
+          range_start[t] = n * t / nt;
       }
+      const int t       = omp_get_thread_num();
+      auto     &partner = list.scratch_partner[t];
+      auto     &image   = list.scratch_image[t];
+      partner.clear();
+      image.clear();
+      for (std::size_t i = range_start[t]; i < range_start[t + 1]; ++i)
+        {
+          const std::size_t before = partner.size();
+          visit(i, [&](std::uint32_t j, int code) {
+            partner.push_back(j);
+            image.push_back(static_cast<std::uint8_t>(code));
+          });
+          first[i + 1] = static_cast<std::uint32_t>(partner.size() - before);
+        }
+    }
     for (std::size_t i = 0; i < n; ++i)
       first[i + 1] += first[i];
     const std::size_t n_pairs = first[n];
     list.partner.resize(n_pairs);
     list.image.resize(n_pairs);
     list.history.assign(n_pairs, Vec3());
+    const int n_ranges = static_cast<int>(range_start.size()) - 1;
+#pragma omp parallel for schedule(static)
+    for (int t = 0; t < n_ranges; ++t)
+      {
+        const std::size_t offset = first[range_start[t]];
+        std::copy(list.scratch_partner[t].begin(), list.scratch_partner[t].end(),
+                  list.partner.begin() + offset);
+        std::copy(list.scratch_image[t].begin(), list.scratch_image[t].end(),
+                  list.image.begin() + offset);
+      }
+    // Carry the springs over.
 #pragma omp parallel for schedule(static)
     for (std::size_t i = 0; i < n; ++i)
       {
-        std::uint32_t p = first[i];
-        visit(i, [&](std::uint32_t j, int code) {
-          list.partner[p] = j;
-          list.image[p]   = static_cast<std::uint8_t>(code);
-          ++p;
-        });
-        // Carry the springs over.
+        if (old_first[i] == old_first[i + 1])
+          continue;
         for (std::uint32_t q = first[i]; q < first[i + 1]; ++q)
           {
             const std::int64_t partner_id = particles.id[list.partner[q]];

@@ -260,6 +260,7 @@ namespace granulo::dem
     const std::int64_t n_samples = first <= n_steps ? (n_steps - first) / interval + 1 : 0;
 
     const std::int64_t start_step   = sim.step;
+    const auto         loop_start   = std::chrono::steady_clock::now();
     auto               last_report  = std::chrono::steady_clock::now();
     std::filesystem::create_directories(out.file("snapshots"));
 
@@ -313,7 +314,9 @@ namespace granulo::dem
           }
       }
 
-    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+    const auto   loop_end = std::chrono::steady_clock::now();
+    const double wall     = std::chrono::duration<double>(loop_end - wall_start).count();
+    const double loop     = std::chrono::duration<double>(loop_end - loop_start).count();
     profile.write_csv(out.file("profile.csv"), s.geometry, s.mean_diameter, s.density);
     write_time_series(out.file("timeseries.csv"), rows);
     if (!snapshots.empty())
@@ -345,7 +348,9 @@ namespace granulo::dem
     j["averaging_from_step"] = start;
     j["threads"]           = omp_get_max_threads();
     j["wall_time_s"]       = wall;
-    j["particle_steps_per_second"] = wall > 0 ? sim.particles.size() * double(n_steps - start_step) / wall : 0.0;
+    // Throughput of the time loop (set-up excluded, like LAMMPS' loop time).
+    j["loop_time_s"]       = loop;
+    j["particle_steps_per_second"] = loop > 0 ? sim.particles.size() * double(n_steps - start_step) / loop : 0.0;
     j["neighbor_list_builds"] = sim.neighbors.n_builds;
     j["state_hash"]        = hex(sim.state_hash());
     j["final_strain"]      = scene_strain(s);

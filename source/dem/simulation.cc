@@ -188,8 +188,7 @@ namespace granulo::dem
     own_force.resize(n);
     own_torque.resize(n);
     servo_term.resize(n);
-    pair_force.resize(neighbors.n_pairs());
-    pair_torque_j.resize(neighbors.n_pairs());
+    pair_forces.resize(neighbors.n_pairs());
     if (contact.model == ContactModel::thesis)
       {
         const ThesisSpringDashpot law(contact);
@@ -222,8 +221,7 @@ namespace granulo::dem
     const double     *rad   = p.radius.data();
     const double     *inv_m = p.inv_mass.data();
     Vec3             *hist  = neighbors.history.data();
-    Vec3             *pf    = pair_force.data();
-    Vec3             *pt    = pair_torque_j.data();
+    PairForce        *pf    = pair_forces.data();
 
 #pragma omp parallel for schedule(static, 256)
     for (std::size_t i = 0; i < n; ++i)
@@ -242,8 +240,7 @@ namespace granulo::dem
             if (rsq >= rs * rs)
               {
                 hist[q] = Vec3();
-                pf[q]   = Vec3();
-                pt[q]   = Vec3();
+                pf[q]   = PairForce();
                 continue;
               }
             const Vec3   vr    = vi - vel[j] - shift.velocity;
@@ -253,8 +250,8 @@ namespace granulo::dem
                           hist[q], f, tor);
             fi += f;
             ti -= ri * tor;
-            pf[q] = f;
-            pt[q] = rad[j] * tor;
+            pf[q].force_on_i  = f;
+            pf[q].torque_on_j = rad[j] * tor;
             if constexpr (with_virial)
               w_yy += f.y * d.y;
           }
@@ -279,8 +276,8 @@ namespace granulo::dem
         for (std::uint32_t k = nl.incoming_first[i]; k < nl.incoming_first[i + 1]; ++k)
           {
             const std::uint32_t q = nl.incoming_pair[k];
-            f -= pair_force[q];
-            t -= pair_torque_j[q];
+            f -= pair_forces[q].force_on_i;
+            t -= pair_forces[q].torque_on_j;
           }
         if (p.wall_group[i] == free_particle)
           {

@@ -106,7 +106,7 @@ namespace granulo::dem
   /// force on i in @p f and the torque term @p tor: torque_i -= r_i tor,
   /// torque_j -= r_j tor, force_j -= f.
   template <class Law>
-  inline void contact_force(const Law &law, const Vec3 &d, double rsq,
+  [[gnu::always_inline]] inline void contact_force(const Law &law, const Vec3 &d, double rsq,
                             double ri, double rj, const Vec3 &vr,
                             const Vec3 &wi, const Vec3 &wj, double m_eff,
                             double dt, Vec3 &shear, Vec3 &f, Vec3 &tor)

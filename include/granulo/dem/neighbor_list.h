@@ -39,6 +39,10 @@ namespace granulo::dem
     std::uint64_t     n_builds               = 0;
 
     std::size_t n_pairs() const { return partner.size(); }
+
+    /// Per-thread build buffers (not part of the state).
+    std::vector<std::vector<std::uint32_t>> scratch_partner;
+    std::vector<std::vector<std::uint8_t>>  scratch_image;
   };
 
   /// Wrap particles into the periodic box (applying the Lees–Edwards jump),

@@ -98,8 +98,14 @@ namespace granulo::dem
     double lees_edwards_momentum = 0;
 
     NeighborList neighbors;
-    /// Per-pair force on i and torque on j of the current step.
-    std::vector<Vec3> pair_force, pair_torque_j;
+    /// Per pair of the current step: force on i and torque on j, side by
+    /// side so that the gather reads one cache line per pair.
+    struct PairForce
+    {
+      Vec3 force_on_i;
+      Vec3 torque_on_j;
+    };
+    std::vector<PairForce> pair_forces;
 
     /// Build the neighbour list and compute the initial forces.
     void initialize(double skin);
