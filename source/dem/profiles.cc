@@ -154,9 +154,9 @@ namespace granulo::dem
     for (std::uint32_t i = 0; i + 1 < nl.first.size(); ++i)
       for (std::uint32_t q = nl.first[i]; q < nl.first[i + 1]; ++q)
         {
-          const Vec3 &f = sim.pair_forces[q].force_on_i;
-          if (f.x == 0 && f.y == 0 && f.z == 0)
+          if (!sim.in_contact(q))
             continue;
+          const Vec3 &f = sim.pair_forces[q].force_on_i;
           const Vec3   d  = pair_separation(p, nl, images, i, q);
           const double ri = p.radius[i], rj = p.radius[nl.partner[q]];
           const Vec3   xc = p.position[i] - d * (ri / (ri + rj));

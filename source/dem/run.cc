@@ -352,6 +352,11 @@ namespace granulo::dem
     j["loop_time_s"]       = loop;
     j["particle_steps_per_second"] = loop > 0 ? sim.particles.size() * double(n_steps - start_step) / loop : 0.0;
     j["neighbor_list_builds"] = sim.neighbors.n_builds;
+    std::size_t n_contacts = 0;
+    for (std::size_t q = 0; q < sim.neighbors.n_pairs(); ++q)
+      n_contacts += sim.in_contact(q);
+    j["neighbor_pairs"] = sim.neighbors.n_pairs();
+    j["contacts"]       = n_contacts;
     j["state_hash"]        = hex(sim.state_hash());
     j["final_strain"]      = scene_strain(s);
     auto put = [&](const char *name, const std::vector<double> &v) {

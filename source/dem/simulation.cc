@@ -53,10 +53,21 @@ namespace granulo::dem
       if (particles.wall_group[i] >= 0)
         walls[particles.wall_group[i]].total_mass += particles.mass[i];
     rebuild_neighbor_list(particles, box, neighbors, time, &lees_edwards_momentum);
+    pack_all();
     compute_forces();
     finish_step_forces_only = true;
     finish_step();
     finish_step_forces_only = false;
+  }
+
+  void Simulation::pack_all()
+  {
+    const std::size_t n = particles.size();
+    packed.resize(n);
+#pragma omp parallel for schedule(static)
+    for (std::size_t i = 0; i < n; ++i)
+      packed[i] = {particles.position[i].x, particles.position[i].y,
+                   particles.position[i].z, particles.radius[i]};
   }
 
   void Simulation::move_walls_and_box()
@@ -169,13 +180,16 @@ namespace granulo::dem
                 p.position[i] += dt * w.velocity;
               }
           }
+        packed[i] = {p.position[i].x, p.position[i].y, p.position[i].z, p.radius[i]};
         max_disp2 = std::max(max_disp2, norm_square(non_affine_displacement(
                                           neighbors, box, p.position[i], i, time + dt)));
       }
 
     if (neighbor_list_is_stale(neighbors, box, std::sqrt(max_disp2), time + dt))
-      rebuild_neighbor_list(particles, box, neighbors, time + dt, &lees_edwards_momentum);
-
+      {
+        rebuild_neighbor_list(particles, box, neighbors, time + dt, &lees_edwards_momentum);
+        pack_all();
+      }
     compute_forces();
     finish_step();
     ++step;
@@ -188,7 +202,15 @@ namespace granulo::dem
     own_force.resize(n);
     own_torque.resize(n);
     servo_term.resize(n);
-    pair_forces.resize(neighbors.n_pairs());
+    if (pair_forces.size() != neighbors.n_pairs() || touching.size() != neighbors.n_pairs() ||
+        neighbors.n_builds != touching_build)
+      {
+        // New list (or restart): treat every pair as touching once, so the
+        // first pass clears the springs of the pairs that do not touch.
+        pair_forces.resize(neighbors.n_pairs());
+        touching.assign(neighbors.n_pairs(), 1);
+        touching_build = neighbors.n_builds;
+      }
     if (contact.model == ContactModel::thesis)
       {
         const ThesisSpringDashpot law(contact);
@@ -216,14 +238,16 @@ namespace granulo::dem
     const auto       &nl    = neighbors;
     const std::size_t n     = p.size();
     const Vec3       *pos   = p.position.data();
+    const PositionRadius *pk = packed.data();
     const Vec3       *vel   = p.velocity.data();
     const Vec3       *omg   = p.omega.data();
     const double     *rad   = p.radius.data();
     const double     *inv_m = p.inv_mass.data();
     Vec3             *hist  = neighbors.history.data();
     PairForce        *pf    = pair_forces.data();
+    std::uint8_t     *touch = touching.data();
 
-#pragma omp parallel for schedule(static, 256)
+#pragma omp parallel for schedule(static)
     for (std::size_t i = 0; i < n; ++i)
       {
         const Vec3   xi = pos[i], vi = vel[i], wi = omg[i];
@@ -232,17 +256,23 @@ namespace granulo::dem
         double       w_yy = 0;
         for (std::uint32_t q = nl.first[i]; q < nl.first[i + 1]; ++q)
           {
-            const std::uint32_t j     = nl.partner[q];
-            const ImageShift   &shift = table[nl.image[q]];
-            const Vec3          d     = xi - pos[j] - shift.position;
-            const double        rsq   = norm_square(d);
-            const double        rs    = ri + rad[j];
+            const std::uint32_t   j     = nl.partner[q];
+            const ImageShift     &shift = table[nl.image[q]];
+            const PositionRadius &xj    = pk[j];
+            const Vec3 d{xi.x - xj.x - shift.position.x, xi.y - xj.y - shift.position.y,
+                         xi.z - xj.z - shift.position.z};
+            const double rsq = norm_square(d);
+            const double rs  = ri + xj.r;
             if (rsq >= rs * rs)
               {
-                hist[q] = Vec3();
-                pf[q]   = PairForce();
+                if (touch[q])
+                  {
+                    hist[q]  = Vec3();
+                    touch[q] = 0;
+                  }
                 continue;
               }
+            touch[q] = 1;
             const Vec3   vr    = vi - vel[j] - shift.velocity;
             const double m_eff = 1.0 / (inv_mi + inv_m[j]);
             Vec3         f, tor;
@@ -269,13 +299,15 @@ namespace granulo::dem
     const double      dtf = 0.5 * time_step;
     const auto       &nl  = neighbors;
     const bool        kick = !finish_step_forces_only;
-#pragma omp parallel for schedule(static, 256)
+#pragma omp parallel for schedule(static)
     for (std::size_t i = 0; i < n; ++i)
       {
         Vec3 f = own_force[i], t = own_torque[i];
         for (std::uint32_t k = nl.incoming_first[i]; k < nl.incoming_first[i + 1]; ++k)
           {
             const std::uint32_t q = nl.incoming_pair[k];
+            if (!touching[q])
+              continue;
             f -= pair_forces[q].force_on_i;
             t -= pair_forces[q].torque_on_j;
           }
@@ -296,10 +328,15 @@ namespace granulo::dem
     if (servo.active)
       servo.measured_syy = deterministic_sum(n, servo_term.data()) / box.volume();
 
-    // Group forces and the load-controlled plates (second half kick).
+    // Group forces (the load-controlled plates, second half kick, and the
+    // radial servo need them; fixed walls do not).
+    bool need_group_forces = false;
     for (auto &w : walls)
-      w.total_force = Vec3();
-    if (!walls.empty())
+      {
+        w.total_force = Vec3();
+        need_group_forces |= w.load_controlled || w.motion == WallGroup::Motion::radial_servo;
+      }
+    if (need_group_forces)
       for (std::size_t i = 0; i < n; ++i)
         if (p.wall_group[i] >= 0)
           walls[p.wall_group[i]].total_force += p.force[i];

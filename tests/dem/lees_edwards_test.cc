@@ -44,7 +44,7 @@ TEST(DemLeesEdwards, MomentumIsConservedAcrossShearedImages)
     {
       s.advance();
       for (std::uint32_t q = 0; q < s.neighbors.n_pairs(); ++q)
-        if (s.neighbors.image[q] / 3 % 3 != 1 && norm_square(s.pair_forces[q].force_on_i) > 0)
+        if (s.neighbors.image[q] / 3 % 3 != 1 && s.in_contact(q))
           ++across; // a contact with an image above or below
     }
   const Vec3 p1 = momentum();

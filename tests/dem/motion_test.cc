@@ -116,8 +116,8 @@ TEST(DemMotion, EnergyIsConservedWithoutDamping)
         {
           const double e = test::kinetic_energy(s) + test::spring_energy(s);
           worst          = std::max(worst, std::abs(e - e0) / e0);
-          for (const auto &f : s.pair_forces)
-            contacts += norm_square(f.force_on_i) > 0;
+          for (std::size_t q = 0; q < s.neighbors.n_pairs(); ++q)
+            contacts += s.in_contact(q);
         }
     }
   EXPECT_GT(contacts, 300u); // it is a gas of colliding spheres

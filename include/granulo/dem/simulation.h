@@ -106,6 +106,12 @@ namespace granulo::dem
       Vec3 torque_on_j;
     };
     std::vector<PairForce> pair_forces;
+    /// Whether the pair touched in the current step. Most listed pairs are
+    /// within the skin but not touching: for them neither the history nor
+    /// pair_forces are written or read again (pair_forces is stale there).
+    std::vector<std::uint8_t> touching;
+
+    bool in_contact(std::size_t pair) const { return touching[pair] != 0; }
 
     /// Build the neighbour list and compute the initial forces.
     void initialize(double skin);
@@ -127,9 +133,19 @@ namespace granulo::dem
 
   private:
     std::vector<Vec3>   own_force, own_torque;
+    /// Position and radius side by side (one 32-byte load per partner in
+    /// the force kernel), refreshed by the drift and after list builds.
+    struct alignas(32) PositionRadius
+    {
+      double x, y, z, r;
+    };
+    std::vector<PositionRadius> packed;
+    void pack_all();
     std::vector<double> servo_term;
     /// initialize() computes forces without a velocity half-kick.
     bool finish_step_forces_only = false;
+    /// neighbors.n_builds when `touching` was last reset.
+    std::uint64_t touching_build = ~0ull;
 
     void move_walls_and_box();
     void compute_forces();
