@@ -26,7 +26,7 @@ root = os.path.dirname(os.path.dirname(here))
 ap = argparse.ArgumentParser()
 ap.add_argument("--build", default=os.path.join(root, "build-dem"))
 ap.add_argument("--steps", type=int, default=2000)
-ap.add_argument("--thesis-steps", type=int, default=2000)
+ap.add_argument("--thesis-steps", type=int, default=20000)
 ap.add_argument("--scene", default="/work/shared/bench/lammps-chute")
 ap.add_argument("--repeat", type=int, default=1, help="best of N runs")
 args = ap.parse_args()
@@ -78,10 +78,25 @@ l1 = lammps(1)
 l2 = lammps(2)
 g1 = granulo_run(chute, 1, args.steps, data)
 g2 = granulo_run(chute, 2, args.steps, data)
-t1 = granulo_run(os.path.join(root, "prm", "dem-thesis.prm"), 1, args.thesis_steps,
-                 ["--set", "Output/Snapshot interval=0", "--set", "Checkpoint/Interval=0"])
-t2 = granulo_run(os.path.join(root, "prm", "dem-thesis.prm"), 2, args.thesis_steps,
-                 ["--set", "Output/Snapshot interval=0", "--set", "Checkpoint/Interval=0"])
+
+
+def thesis(threads):
+    """Throughput on the compacted thesis packing: run thesis-steps (the
+    servo compacts the loose start), stop with a checkpoint, then time the
+    restarted run over the next thesis-steps."""
+    prm = os.path.join(root, "prm", "dem-thesis.prm")
+    common = ["--set", "Output/Snapshot interval=0", "--set", "Checkpoint/Interval=0",
+              "--set", "Checkpoint/File=" + os.path.join(work, "thesis.checkpoint")]
+    out = os.path.join(work, "granulo-%d" % threads)
+    subprocess.run([granulo, "dem", prm, "--set", "Integration/Number of steps=%d" % (2 * args.thesis_steps),
+                    "--set", "Integration/Threads=%d" % threads, "--set", "Output/Directory=" + out,
+                    "--set", "Checkpoint/Stop after step=%d" % args.thesis_steps] + common,
+                   check=True, stdout=subprocess.DEVNULL)
+    return granulo_run(prm, threads, 2 * args.thesis_steps, common + ["--set", "Checkpoint/Restart=true"])
+
+
+t1 = thesis(1)
+t2 = thesis(2)
 
 print("| scene | code | cores | particle-steps/s | per core | granulo / LAMMPS per core |")
 print("|---|---|---|---|---|---|")

@@ -103,10 +103,15 @@ namespace granulo::dem
                       "target pressure) or the shear rate.");
     prm.declare_entry("Shear rate", "50", Double(0), "Imposed shear rate in 1/s (Control = shear-rate).");
     prm.declare_entry("Inertial number", "0.1", Double(0), "Imposed I (Control = inertial-number), > 0.");
-    prm.declare_entry("Servo gain", "0.3", Double(0, 1),
-                      "Fraction of the stress error corrected per step for a packing of "
-                      "modulus k_n/d (dimensionless, (0,1]); also used by the annular outer wall.");
-    prm.declare_entry("Servo maximum strain rate", "1", Double(0),
+    prm.leave_subsection();
+
+    prm.enter_subsection("Servo");
+    prm.declare_entry("Gain", "0.3", Double(0, 1),
+                      "Stress servo of the simple-shear box height and of the annular outer "
+                      "wall: fraction of the stress error corrected per step for a packing of "
+                      "modulus k_n/d (dimensionless, (0,1]). Below half the target it "
+                      "compacts at the maximum rate.");
+    prm.declare_entry("Maximum strain rate", "1", Double(0),
                       "Bound on the servo dilation rate in units of the shear rate (annular: "
                       "of the inner angular velocity); it sets how gently a loose packing is "
                       "compacted.");
@@ -230,8 +235,11 @@ namespace granulo::dem
     p.impose_inertial_number = prm.get("Control") == "inertial-number";
     p.shear_rate             = prm.get_double("Shear rate");
     p.inertial_number        = prm.get_double("Inertial number");
-    p.servo_gain             = prm.get_double("Servo gain");
-    p.servo_max_rate         = prm.get_double("Servo maximum strain rate");
+    prm.leave_subsection();
+
+    prm.enter_subsection("Servo");
+    p.servo_gain     = prm.get_double("Gain");
+    p.servo_max_rate = prm.get_double("Maximum strain rate");
     prm.leave_subsection();
 
     prm.enter_subsection("Plane shear");
