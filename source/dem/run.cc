@@ -247,7 +247,12 @@ namespace granulo::dem
     std::vector<TimeSeriesRow>                  rows;
     std::vector<std::pair<double, std::string>> snapshots;
     if (prm.restart)
-      read_run_checkpoint(checkpoint_path(prm), s, profile, rows, snapshots);
+      {
+        read_run_checkpoint(checkpoint_path(prm), s, profile, rows, snapshots);
+        // Snapshots written before the stop lived in the discarded staging
+        // directory: list only those this run writes.
+        snapshots.clear();
+      }
     else
       rows.push_back(measure(s));
 
