@@ -227,4 +227,51 @@ namespace granulo::dem
       fail(file, 0, "no frames in LAMMPS dump");
     return frames;
   }
+  std::vector<ContactFrame> read_lammps_contact_dump(const std::string &file)
+  {
+    std::ifstream in(file);
+    if (!in)
+      fail(file, 0, "cannot open LAMMPS contact dump file");
+    std::vector<ContactFrame> frames;
+    std::string               line;
+    long                      n_line = 0;
+    auto next = [&](const char *what) {
+      if (!std::getline(in, line))
+        fail(file, n_line, std::string("file ends before ") + what);
+      ++n_line;
+      return line;
+    };
+    while (std::getline(in, line))
+      {
+        ++n_line;
+        if (blank(line))
+          continue;
+        if (line.rfind("ITEM: TIMESTEP", 0) != 0)
+          fail(file, n_line, "expected 'ITEM: TIMESTEP'");
+        ContactFrame f;
+        f.timestep = std::stoll(next("the timestep"));
+        if (next("ITEM: NUMBER OF ENTRIES").rfind("ITEM: NUMBER OF ENTRIES", 0) != 0)
+          fail(file, n_line, "expected 'ITEM: NUMBER OF ENTRIES' (a dump local file)");
+        const long long n = std::stoll(next("the number of entries"));
+        if (next("ITEM: BOX BOUNDS").rfind("ITEM: BOX BOUNDS", 0) != 0)
+          fail(file, n_line, "expected 'ITEM: BOX BOUNDS'");
+        for (int k = 0; k < 3; ++k)
+          next("box bounds");
+        if (next("ITEM: ENTRIES").rfind("ITEM: ENTRIES", 0) != 0)
+          fail(file, n_line, "expected 'ITEM: ENTRIES'");
+        for (long long a = 0; a < n; ++a)
+          {
+            std::istringstream ls(next("the entries"));
+            double             i, j;
+            DumpContact        c;
+            if (!(ls >> i >> j >> c.force_on_i.x >> c.force_on_i.y >> c.force_on_i.z))
+              fail(file, n_line, "expected 'id_I id_J fx fy fz'");
+            c.id_i = static_cast<std::int64_t>(i);
+            c.id_j = static_cast<std::int64_t>(j);
+            f.contacts.push_back(c);
+          }
+        frames.push_back(std::move(f));
+      }
+    return frames;
+  }
 } // namespace granulo::dem

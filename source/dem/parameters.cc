@@ -138,6 +138,10 @@ namespace granulo::dem
     prm.declare_entry("Dump file", "", Anything(),
                       "LAMMPS text dump (id type x y z vx vy vz radius [c_s[1..6] from "
                       "compute stress/atom NULL virial]), Scene = lammps-dump.");
+    prm.declare_entry("Contact dump file", "", Anything(),
+                      "Optional LAMMPS local dump with the contacts of the frames of Dump file "
+                      "(ENTRIES id_I id_J fx fy fz: compute property/local patom1 patom2 and "
+                      "compute pair/local fx fy fz); the contact stress then comes from it.");
     prm.declare_entry("Frozen type", "2", Integer(), "Atom type held fixed (a rough wall); -1 for none.");
     prm.declare_entry("Periodic", "true, true, false", List(Bool(), 3, 3),
                       "Periodicity in x, y, z (LAMMPS boundary p p fs is true, true, false).");
@@ -258,6 +262,7 @@ namespace granulo::dem
     prm.enter_subsection("LAMMPS");
     p.data_file   = prm.get("Data file");
     p.dump_file   = prm.get("Dump file");
+    p.contact_dump_file = prm.get("Contact dump file");
     p.frozen_type = prm.get_integer("Frozen type");
     {
       std::istringstream in(prm.get("Periodic"));

@@ -122,6 +122,32 @@ namespace granulo::dem
           }
       }
 
+    // Contact stress of one contact at its contact point.
+    auto add_contact = [&](std::uint32_t i, std::uint32_t j, const Vec3 &f, const Vec3 &d) {
+      const double ri = p.radius[i], rj = p.radius[j];
+      const Vec3   xc = p.position[i] - d * (ri / (ri + rj));
+      double       c;
+      const Basis  basis = basis_at(g, xc, c);
+      const int    k     = bin_of(c);
+      if (k < 0)
+        return;
+      const Vec3 fl = basis.to_local(f), dl = basis.to_local(d);
+      for (int a = 0; a < 3; ++a)
+        for (int e = 0; e < 3; ++e)
+          bins[k].contact[a][e] += fl[a] * dl[e];
+    };
+    if (scene.has_dump_contacts)
+      {
+        for (const auto &cnt : scene.dump_contacts)
+          {
+            Vec3 d = p.position[cnt.i] - p.position[cnt.j];
+            for (int a = 0; a < 3; ++a)
+              if (sim.box.periodic[a])
+                d[a] -= std::nearbyint(d[a] / sim.box.length[a]) * sim.box.length[a];
+            add_contact(cnt.i, cnt.j, cnt.force_on_i, d);
+          }
+        return bins;
+      }
     if (scene.atom_stress)
       {
         // LAMMPS stress/atom is minus stress times volume (virial part with
@@ -156,19 +182,8 @@ namespace granulo::dem
         {
           if (!sim.in_contact(q))
             continue;
-          const Vec3 &f = sim.pair_forces[q].force_on_i;
-          const Vec3   d  = pair_separation(p, nl, images, i, q);
-          const double ri = p.radius[i], rj = p.radius[nl.partner[q]];
-          const Vec3   xc = p.position[i] - d * (ri / (ri + rj));
-          double       c;
-          const Basis  basis = basis_at(g, xc, c);
-          const int    k     = bin_of(c);
-          if (k < 0)
-            continue;
-          const Vec3 fl = basis.to_local(f), dl = basis.to_local(d);
-          for (int a = 0; a < 3; ++a)
-            for (int e = 0; e < 3; ++e)
-              bins[k].contact[a][e] += fl[a] * dl[e];
+          add_contact(i, nl.partner[q], sim.pair_forces[q].force_on_i,
+                      pair_separation(p, nl, images, i, q));
         }
     return bins;
   }

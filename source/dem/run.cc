@@ -15,6 +15,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
+#include <map>
 #include <omp.h>
 #include <ostream>
 #include <sstream>
@@ -177,6 +178,12 @@ namespace granulo::dem
                            std::ostream &log)
     {
       const auto frames = read_lammps_dump(prm.dump_file, prm.density, prm.frozen_type);
+      std::map<long long, const ContactFrame *> contacts_at;
+      const auto contact_frames = prm.contact_dump_file.empty() ?
+                                    std::vector<ContactFrame>() :
+                                    read_lammps_contact_dump(prm.contact_dump_file);
+      for (const auto &c : contact_frames)
+        contacts_at[c.timestep] = &c;
       ProfileAccumulator profile(prm.n_bins, prm.n_blocks);
       Scene              s;
       s.type     = SceneType::lammps_dump;
@@ -189,6 +196,27 @@ namespace granulo::dem
           s.sim.particles    = f.particles;
           s.sim.box          = f.box;
           s.atom_stress      = f.atom_stress.empty() ? nullptr : &f.atom_stress;
+          s.has_dump_contacts = !prm.contact_dump_file.empty();
+          s.dump_contacts.clear();
+          if (s.has_dump_contacts)
+            {
+              const auto it = contacts_at.find(f.timestep);
+              if (it == contacts_at.end())
+                throw core::InputError(prm.contact_dump_file + ": no contacts for timestep " +
+                                       std::to_string(f.timestep) + " of " + prm.dump_file);
+              std::map<std::int64_t, std::uint32_t> index;
+              for (std::size_t i = 0; i < f.particles.size(); ++i)
+                index[f.particles.id[i]] = static_cast<std::uint32_t>(i);
+              for (const auto &c : it->second->contacts)
+                {
+                  const auto a = index.find(c.id_i), b = index.find(c.id_j);
+                  if (a == index.end() || b == index.end())
+                    throw core::InputError(prm.contact_dump_file + ": timestep " +
+                                           std::to_string(f.timestep) + ": contact of unknown atom " +
+                                           std::to_string(a == index.end() ? c.id_i : c.id_j));
+                  s.dump_contacts.push_back({a->second, b->second, c.force_on_i});
+                }
+            }
           const int g        = prm.gradient_axis;
           s.fixed_lo         = f.box.lo[g];
           s.fixed_hi         = f.box.lo[g] + f.box.length[g];
@@ -212,7 +240,9 @@ namespace granulo::dem
       nlohmann::json j;
       j["scene"]    = "lammps-dump";
       j["frames"]   = frames.size();
-      j["contact_stress"] = s.atom_stress ? "per-atom stress columns" : "absent (kinetic only)";
+      j["contact_stress"] = s.has_dump_contacts ? "contacts of the local dump" :
+                            s.atom_stress       ? "per-atom stress columns" :
+                                                  "absent (kinetic only)";
       std::ofstream(out.file("summary.json")) << j.dump(2) << '\n';
       log << "granulo dem: coarse-grained " << frames.size() << " frames of " << prm.dump_file
           << '\n';

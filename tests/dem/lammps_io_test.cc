@@ -69,3 +69,29 @@ TEST(DemLammpsIo, DumpIsCoarseGrainedFrameByFrame)
   const double bin_volume = 0.01 * 0.01 * 0.005;
   EXPECT_NEAR(phi[0], 4.0 / 3.0 * M_PI * 1e-9 / bin_volume, 1e-9);
 }
+
+// Contacts from a LAMMPS local dump: sphere 1 (z = 2 mm) pushed down by 1 N
+// from sphere 2 (z = 7 mm); the contact point (z = 4.5 mm) is in the lower
+// bin, whose stress is f (x) d / V_bin: s_zz = 1 N * 5 mm / (0.01 x 0.01 x
+// 0.005 m^3) = 1e4 Pa (the lone mobile sphere there has no fluctuation). In
+// the second frame d_x = -2 mm, so f_z d_x / V = 4000 Pa, averaged over the
+// two frames and symmetrised: s_xz = 1000 Pa.
+TEST(DemLammpsIo, ContactDumpGivesContactStress)
+{
+  RunParameters prm;
+  prm.scene             = SceneType::lammps_dump;
+  prm.dump_file         = std::string(GRANULO_DEM_TEST_DATA) + "/two_frames.dump";
+  prm.contact_dump_file = std::string(GRANULO_DEM_TEST_DATA) + "/two_frames_contacts.dump";
+  prm.gradient_axis     = 2;
+  prm.flow_axis         = 0;
+  prm.n_bins            = 2;
+  prm.n_blocks          = 2;
+  prm.output_directory  = test::scratch("dump-contacts");
+  ASSERT_TRUE(test::run(prm));
+  const auto szz = test::csv_column(prm.output_directory + "/profile.csv", "s_zz");
+  const auto sxz = test::csv_column(prm.output_directory + "/profile.csv", "s_xz");
+  ASSERT_EQ(szz.size(), 2u);
+  EXPECT_NEAR(szz[0], 1e4, 1e-8);
+  EXPECT_NEAR(sxz[0], 1000.0, 1e-8);
+  EXPECT_EQ(test::summary(prm)["contact_stress"], "contacts of the local dump");
+}

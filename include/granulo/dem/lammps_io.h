@@ -33,6 +33,24 @@ namespace granulo::dem
   /// used when present. Mass from @p density.
   std::vector<DumpFrame> read_lammps_dump(const std::string &file, double density,
                                           int frozen_type);
+
+  /// One contact of a LAMMPS local dump: atom ids and the force on I by J.
+  struct DumpContact
+  {
+    std::int64_t id_i = 0, id_j = 0;
+    Vec3         force_on_i;
+  };
+  struct ContactFrame
+  {
+    long long                timestep = 0;
+    std::vector<DumpContact> contacts;
+  };
+
+  /// Read a LAMMPS `dump local` file whose first five ENTRIES columns are
+  /// id_I id_J f_x f_y f_z (for instance `compute 1 all property/local
+  /// patom1 patom2`, `compute 2 all pair/local fx fy fz`, `dump 1 all local
+  /// N file c_1[1] c_1[2] c_2[1] c_2[2] c_2[3]`).
+  std::vector<ContactFrame> read_lammps_contact_dump(const std::string &file);
 } // namespace granulo::dem
 
 #endif

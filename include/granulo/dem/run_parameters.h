@@ -75,7 +75,7 @@ namespace granulo::dem
     bool   outer_wall_servo = false;
 
     // LAMMPS interoperability
-    std::string         data_file, dump_file;
+    std::string         data_file, dump_file, contact_dump_file;
     int                 frozen_type = 2;
     std::array<bool, 3> periodic{{true, true, false}};
     int                 gradient_axis = 2, flow_axis = 0;

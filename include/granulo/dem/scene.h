@@ -39,6 +39,15 @@ namespace granulo::dem
     /// LAMMPS dumps: per-atom stress*volume (xx yy zz xy xz yz, LAMMPS sign)
     /// used instead of contact forces, when the dump has it.
     const std::vector<std::array<double, 6>> *atom_stress = nullptr;
+    /// LAMMPS dumps: contacts from a local dump (particle indices, force on
+    /// i), used instead of the neighbour list when has_dump_contacts.
+    struct IndexedContact
+    {
+      std::uint32_t i, j;
+      Vec3          force_on_i;
+    };
+    bool                        has_dump_contacts = false;
+    std::vector<IndexedContact> dump_contacts;
   };
 
   /// Build the scene of @p prm, validating it (InputError naming the file
