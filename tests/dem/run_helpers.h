@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include <filesystem>
+#include <unistd.h>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -14,9 +15,12 @@
 
 namespace granulo::dem::test
 {
+  /// A path private to this test process (ctest runs tests in parallel,
+  /// and the tests of one fixture in separate processes).
   inline std::string scratch(const std::string &name)
   {
-    const auto dir = std::filesystem::temp_directory_path() / "granulo-dem-tests";
+    const auto dir = std::filesystem::temp_directory_path() /
+                     ("granulo-dem-tests-" + std::to_string(::getpid()));
     std::filesystem::create_directories(dir);
     return (dir / name).string();
   }
