@@ -25,6 +25,18 @@ namespace granulo::dem::test
     return (dir / name).string();
   }
 
+  /// Removes this process's scratch directory when the test binary exits.
+  inline struct ScratchCleanup
+  {
+    ~ScratchCleanup()
+    {
+      std::error_code ec;
+      std::filesystem::remove_all(std::filesystem::temp_directory_path() /
+                                    ("granulo-dem-tests-" + std::to_string(::getpid())),
+                                  ec);
+    }
+  } scratch_cleanup;
+
   inline std::string read_text(const std::string &file)
   {
     std::ifstream     in(file);
