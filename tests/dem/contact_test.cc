@@ -46,7 +46,7 @@ namespace
 // d(delta)/dt = 0, before the overlap vanishes. The analytic solution
 // delta = v0/w exp(-beta t) sin(w t) gives that instant t* and the outgoing
 // speed (Schwager & Poeschel 2007).
-TEST(DemContact, ThesisCollisionMatchesAnalyticSpringDashpot)
+TEST(dem_contact, ThesisCollisionMatchesAnalyticSpringDashpot)
 {
   for (double e : {0.3, 0.7, 0.95})
     {
@@ -78,7 +78,7 @@ TEST(DemContact, ThesisCollisionMatchesAnalyticSpringDashpot)
 
 // LAMMPS gran/hooke/history (tension allowed): e = exp(-beta pi / w) and
 // duration pi / w with beta = gamma_n / 2.
-TEST(DemContact, LammpsHookeCollisionMatchesAnalyticOscillator)
+TEST(dem_contact, LammpsHookeCollisionMatchesAnalyticOscillator)
 {
   Simulation s              = test::open_system();
   s.contact.model           = ContactModel::lammps_hooke_history;
@@ -95,7 +95,7 @@ TEST(DemContact, LammpsHookeCollisionMatchesAnalyticOscillator)
 // Fixed overlap, steady tangential sliding of the contact points: the
 // tangential force is k_t xi while below mu_p |F_n| and stays at mu_p |F_n|
 // after, with the spring shortened to mu_p |F_n| / k_t.
-TEST(DemContact, TangentialForceSticksThenSlipsAtCoulombThreshold)
+TEST(dem_contact, TangentialForceSticksThenSlipsAtCoulombThreshold)
 {
   ContactParameters p;
   p.normal_stiffness         = 1e5;

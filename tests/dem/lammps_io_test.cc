@@ -11,7 +11,7 @@
 
 using namespace granulo::dem;
 
-TEST(DemLammpsIo, ReadsSphereDataFileWithVelocities)
+TEST(dem_lammps_io, ReadsSphereDataFileWithVelocities)
 {
   Particles p;
   Box       box;
@@ -30,7 +30,7 @@ TEST(DemLammpsIo, ReadsSphereDataFileWithVelocities)
   EXPECT_EQ(norm(p.velocity[2]), 0.0);
 }
 
-TEST(DemLammpsIo, UnreadableDataFileIsAnInputErrorNamingTheLine)
+TEST(dem_lammps_io, UnreadableDataFileIsAnInputErrorNamingTheLine)
 {
   Particles p;
   Box       box;
@@ -50,7 +50,7 @@ TEST(DemLammpsIo, UnreadableDataFileIsAnInputErrorNamingTheLine)
 
 // Two frames with known velocities: the binned mean velocity is the average
 // over frames of the spheres in each bin (frozen type excluded).
-TEST(DemLammpsIo, DumpIsCoarseGrainedFrameByFrame)
+TEST(dem_lammps_io, DumpIsCoarseGrainedFrameByFrame)
 {
   RunParameters prm;
   prm.scene            = SceneType::lammps_dump;
@@ -76,7 +76,7 @@ TEST(DemLammpsIo, DumpIsCoarseGrainedFrameByFrame)
 // 0.005 m^3) = 1e4 Pa (the lone mobile sphere there has no fluctuation). In
 // the second frame d_x = -2 mm, so f_z d_x / V = 4000 Pa, averaged over the
 // two frames and symmetrised: s_xz = 1000 Pa.
-TEST(DemLammpsIo, ContactDumpGivesContactStress)
+TEST(dem_lammps_io, ContactDumpGivesContactStress)
 {
   RunParameters prm;
   prm.scene             = SceneType::lammps_dump;

@@ -10,7 +10,7 @@ using namespace granulo::dem;
 // sheared image of another, so total momentum is conserved once the
 // velocity jump of spheres crossing the boundary (-/+ shear velocity) is
 // accounted for.
-TEST(DemLeesEdwards, MomentumIsConservedAcrossShearedImages)
+TEST(dem_lees_edwards, MomentumIsConservedAcrossShearedImages)
 {
   Simulation s     = test::open_system(0.7, 0.5);
   s.box.periodic   = {{true, true, true}};

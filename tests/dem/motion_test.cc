@@ -66,7 +66,7 @@ namespace
 
 // Rolling without slip (tan theta < 7/2 mu_p): a = 5/7 g sin theta and
 // omega = -v / r.
-TEST(DemMotion, SphereRollsDownInclineWithFiveSeventhsOfGravity)
+TEST(dem_motion, SphereRollsDownInclineWithFiveSeventhsOfGravity)
 {
   const double theta = 20 * M_PI / 180, g = 9.81, r = 0.001;
   const Fit    f     = incline(theta, 0.5);
@@ -77,7 +77,7 @@ TEST(DemMotion, SphereRollsDownInclineWithFiveSeventhsOfGravity)
 
 // Sliding (tan theta > 7/2 mu_p): a = g (sin theta - mu_p cos theta), and
 // friction spins the sphere up at 5 mu_p g cos theta / (2 r).
-TEST(DemMotion, SphereSlidesDownInclineAgainstCoulombFriction)
+TEST(dem_motion, SphereSlidesDownInclineAgainstCoulombFriction)
 {
   const double theta = 30 * M_PI / 180, g = 9.81, r = 0.001, mu = 0.1;
   const Fit    f     = incline(theta, mu);
@@ -90,7 +90,7 @@ TEST(DemMotion, SphereSlidesDownInclineAgainstCoulombFriction)
 // Without damping and friction the contacts are conservative: velocity
 // Verlet keeps kinetic plus spring energy of a dense gas within 1e-3 over
 // many collisions (its error is bounded, O(dt^2)).
-TEST(DemMotion, EnergyIsConservedWithoutDamping)
+TEST(dem_motion, EnergyIsConservedWithoutDamping)
 {
   Simulation s = test::open_system(1.0, 0.0);
   s.box.periodic = {{true, true, true}};

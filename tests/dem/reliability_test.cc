@@ -12,7 +12,7 @@ using namespace granulo::dem;
 
 // Pair forces go to a per-pair buffer and every particle sums its pairs in
 // list order, so the trajectory does not depend on thread scheduling.
-TEST(DemReliability, OneAndTwoThreadsGiveBitIdenticalResults)
+TEST(dem_reliability, OneAndTwoThreadsGiveBitIdenticalResults)
 {
   auto one     = test::small_simple_shear("threads-1");
   one.n_steps  = 2000;
@@ -33,7 +33,7 @@ TEST(DemReliability, OneAndTwoThreadsGiveBitIdenticalResults)
 // A run stopped at step 1700 (between checkpoints and inside the averaging
 // window) and restarted from its checkpoint ends exactly as the
 // uninterrupted run.
-TEST(DemReliability, RestartFromCheckpointIsBitIdentical)
+TEST(dem_reliability, RestartFromCheckpointIsBitIdentical)
 {
   auto whole                = test::small_simple_shear("whole");
   whole.checkpoint_interval = 500;
@@ -101,7 +101,7 @@ namespace
   }
 } // namespace
 
-TEST(DemReliability, BadInputEndsWithOneLineErrorAndNoOutput)
+TEST(dem_reliability, BadInputEndsWithOneLineErrorAndNoOutput)
 {
   expect_refused("unknown-entry", "subsection Contact\n  set Stiffnes = 3\nend\n", "Stiffnes");
   expect_refused("unknown-override", "", "Frobnicate", "--set Contact/Frobnicate=1");

@@ -14,7 +14,7 @@ namespace
   /// One run shared by the tests of this suite: 600 mono spheres (d = 2 mm,
   /// mu_p = 0.5, e = 0.7, k_n = 1e5 N/m, P = 10 kPa so k_n/(P d) = 5000),
   /// I = 0.1, 6 strain units, averaged over the last 4.
-  class DemSimpleShear : public ::testing::Test
+  class dem_simple_shear : public ::testing::Test
   {
   protected:
     static void SetUpTestSuite()
@@ -28,12 +28,12 @@ namespace
     }
     static RunParameters prm;
   };
-  RunParameters DemSimpleShear::prm;
+  RunParameters dem_simple_shear::prm;
 } // namespace
 
 // The mean flow of a homogeneous shear is v_x = gamma_dot y: a straight
 // line with the imposed slope gamma_dot = I sqrt(P/rho_p)/d.
-TEST_F(DemSimpleShear, SteadyVelocityProfileIsLinear)
+TEST_F(dem_simple_shear, SteadyVelocityProfileIsLinear)
 {
   const std::string file = prm.output_directory + "/profile.csv";
   const auto        y    = test::csv_column(file, "y");
@@ -69,7 +69,7 @@ TEST_F(DemSimpleShear, SteadyVelocityProfileIsLinear)
 // and a 600-sphere box sheared over 4 strain units) and +-0.03 on phi
 // (dependence on restitution and stiffness, k_n/(P d) = 5000 here). The
 // servo must also hold the target pressure and the imposed I.
-TEST_F(DemSimpleShear, FrictionAndSolidFractionMatchPublishedRange)
+TEST_F(dem_simple_shear, FrictionAndSolidFractionMatchPublishedRange)
 {
   const auto   s   = test::summary(prm);
   const double mu  = s["steady"]["mu"]["mean"];
