@@ -14,7 +14,7 @@ namespace granulo::dem
     out << std::setprecision(9);
     out << "<?xml version=\"1.0\"?>\n<VTKFile type=\"PolyData\" version=\"0.1\" "
            "byte_order=\"LittleEndian\">\n<PolyData>\n<Piece NumberOfPoints=\""
-        << p.size() << "\" NumberOfVerts=\"0\" NumberOfLines=\"0\" NumberOfStrips=\"0\" "
+        << p.size() << "\" NumberOfVerts=\"" << p.size() << "\" NumberOfLines=\"0\" NumberOfStrips=\"0\" "
                        "NumberOfPolys=\"0\">\n<Points>\n<DataArray type=\"Float64\" "
                        "NumberOfComponents=\"3\" format=\"ascii\">\n";
     for (const auto &x : p.position)
@@ -42,7 +42,17 @@ namespace granulo::dem
     out << "</DataArray>\n<DataArray type=\"Int32\" Name=\"wall_group\" format=\"ascii\">\n";
     for (auto g : p.wall_group)
       out << g << '\n';
-    out << "</DataArray>\n</PointData>\n</Piece>\n</PolyData>\n</VTKFile>\n";
+    out << "</DataArray>\n</PointData>\n";
+    // One vertex cell per sphere, so that ParaView draws the points as they
+    // are (Point Gaussian with the radius array, or Glyph).
+    out << "<Verts>\n<DataArray type=\"Int64\" Name=\"connectivity\" format=\"ascii\">\n";
+    for (std::size_t i = 0; i < p.size(); ++i)
+      out << i << '\n';
+    out << "</DataArray>\n<DataArray type=\"Int64\" Name=\"offsets\" format=\"ascii\">\n";
+    for (std::size_t i = 1; i <= p.size(); ++i)
+      out << i << '\n';
+    out << "</DataArray>\n</Verts>\n";
+    out << "</Piece>\n</PolyData>\n</VTKFile>\n";
   }
 
   void write_pvd(const std::string &file,
