@@ -4,12 +4,16 @@
 #include <granulo/dem/simulation.h>
 
 #include <cmath>
+#include <omp.h>
 
 namespace granulo::dem::test
 {
   /// An open box holding nothing yet, with the thesis contact law.
   inline Simulation open_system(double restitution = 0.7, double friction = 0.5)
   {
+    // A few spheres: more threads only add barrier waits (results do not
+    // depend on the thread count, tested in reliability_test.cc).
+    omp_set_num_threads(1);
     Simulation s;
     s.box.periodic          = {{false, false, false}};
     s.box.length            = {1, 1, 1};
