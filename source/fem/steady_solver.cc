@@ -47,6 +47,29 @@ namespace granulo::fem
       return s.str();
     }
 
+    /// Add the iterations of one continuation stage to the run's report.
+    void append_stage(SolveReport &total, const SolveReport &stage)
+    {
+      total.iterations += stage.iterations;
+      total.residual_history.insert(total.residual_history.end(),
+                                    stage.residual_history.begin(),
+                                    stage.residual_history.end());
+      total.step_lengths.insert(total.step_lengths.end(),
+                                stage.step_lengths.begin(),
+                                stage.step_lengths.end());
+    }
+
+    std::string not_converged(const std::string &method,
+                              const std::string &unit,
+                              const double       tolerance,
+                              const unsigned int max_iterations,
+                              const double       norm)
+    {
+      return method + " did not reach the tolerance " + format(tolerance) +
+             " in " + std::to_string(max_iterations) + " " + unit +
+             " (last residual " + format(norm) + ")";
+    }
+
     bool finite(const Vector<double> &v)
     {
       for (const double x : v)
@@ -633,13 +656,7 @@ namespace granulo::fem
         SolveReport stage =
           newton_iterations(final ? params.solver.tolerance : 1e-6,
                             final ? params.solver.max_iterations : 30);
-        total.iterations += stage.iterations;
-        total.residual_history.insert(total.residual_history.end(),
-                                      stage.residual_history.begin(),
-                                      stage.residual_history.end());
-        total.step_lengths.insert(total.step_lengths.end(),
-                                  stage.step_lengths.begin(),
-                                  stage.step_lengths.end());
+        append_stage(total, stage);
         if (stage.converged)
           {
             total.continuation_stages.push_back(params.rheology.A);
@@ -711,10 +728,9 @@ namespace granulo::fem
       }
     report.converged = norm < sp.tolerance;
     if (!report.converged)
-      report.failure_reason =
-        "Newton did not reach the tolerance " + format(sp.tolerance) +
-        " in " + std::to_string(sp.max_iterations) +
-        " iterations (last residual " + format(norm) + ")";
+      report.failure_reason = not_converged("Newton", "iterations",
+                                            sp.tolerance, sp.max_iterations,
+                                            norm);
     return report;
   }
 
@@ -744,10 +760,8 @@ namespace granulo::fem
       }
     report.converged = norm < sp.tolerance;
     if (!report.converged)
-      report.failure_reason =
-        "Picard did not reach the tolerance " + format(sp.tolerance) +
-        " in " + std::to_string(sp.max_iterations) +
-        " sweeps (last residual " + format(norm) + ")";
+      report.failure_reason = not_converged("Picard", "sweeps", sp.tolerance,
+                                            sp.max_iterations, norm);
     return report;
   }
 
@@ -770,13 +784,7 @@ namespace granulo::fem
           std::cout << "  local model, regularisation I_reg = "
                     << std::defaultfloat << I_reg << std::endl;
         SolveReport stage = solve_newton();
-        total.iterations += stage.iterations;
-        total.residual_history.insert(total.residual_history.end(),
-                                      stage.residual_history.begin(),
-                                      stage.residual_history.end());
-        total.step_lengths.insert(total.step_lengths.end(),
-                                  stage.step_lengths.begin(),
-                                  stage.step_lengths.end());
+        append_stage(total, stage);
         total.continuation_stages.push_back(I_reg);
         if (!stage.converged)
           {

@@ -107,11 +107,7 @@ namespace granulo::fem
     }
 
     dealii::Vector<double>       &solution_vector() { return solution; }
-    const dealii::Vector<double> &current_residual() const { return residual; }
-    const dealii::SparseMatrix<double> &jacobian() const { return system_matrix; }
-    const dealii::DoFHandler<dim>      &dofs() const { return dof_handler; }
     const ProblemParameters            &parameters() const { return params; }
-    Rheology                           &rheology() { return params.rheology; }
 
   private:
     void make_grid();
