@@ -28,6 +28,62 @@ namespace granulo::dem
     {
       return s.find_first_not_of(" \t\r") == std::string::npos;
     }
+
+    /// Line-by-line reader of LAMMPS dump files (per-atom or local): every
+    /// error names the file and line.
+    class DumpLines
+    {
+    public:
+      DumpLines(const std::string &file, const std::string &kind)
+        : file(file), in(file)
+      {
+        if (!in)
+          fail(file, 0, "cannot open " + kind);
+      }
+
+      /// Skip blank lines up to the next 'ITEM: TIMESTEP'; false at the end.
+      bool next_frame()
+      {
+        while (std::getline(in, line))
+          {
+            ++n_line;
+            if (blank(line))
+              continue;
+            if (line.rfind("ITEM: TIMESTEP", 0) != 0)
+              error("expected 'ITEM: TIMESTEP'");
+            return true;
+          }
+        return false;
+      }
+
+      std::string next(const char *what)
+      {
+        if (!std::getline(in, line))
+          error(std::string("file ends before ") + what);
+        ++n_line;
+        return line;
+      }
+
+      /// The next line, which must start with @p item.
+      std::string expect(const std::string &item, const std::string &message)
+      {
+        const std::string l = next(item.c_str());
+        if (l.rfind(item, 0) != 0)
+          error(message);
+        return l;
+      }
+
+      [[noreturn]] void error(const std::string &what) const
+      {
+        fail(file, n_line, what);
+      }
+
+    private:
+      const std::string file;
+      std::ifstream     in;
+      std::string       line;
+      long              n_line = 0;
+    };
   } // namespace
 
   void read_lammps_data(const std::string &file, Particles &p, Box &box, int frozen_type)
@@ -134,33 +190,15 @@ namespace granulo::dem
 
   std::vector<DumpFrame> read_lammps_dump(const std::string &file, double density, int frozen_type)
   {
-    std::ifstream in(file);
-    if (!in)
-      fail(file, 0, "cannot open LAMMPS dump file");
+    DumpLines              lines(file, "LAMMPS dump file");
     std::vector<DumpFrame> frames;
-    std::string            line;
-    long                   n_line = 0;
-    auto next = [&](const char *what) {
-      if (!std::getline(in, line))
-        fail(file, n_line, std::string("file ends before ") + what);
-      ++n_line;
-      return line;
-    };
-    while (std::getline(in, line))
+    while (lines.next_frame())
       {
-        ++n_line;
-        if (blank(line))
-          continue;
-        if (line.rfind("ITEM: TIMESTEP", 0) != 0)
-          fail(file, n_line, "expected 'ITEM: TIMESTEP'");
         DumpFrame f;
-        f.timestep = std::stoll(next("the timestep"));
-        if (next("ITEM: NUMBER OF ATOMS").rfind("ITEM: NUMBER OF ATOMS", 0) != 0)
-          fail(file, n_line, "expected 'ITEM: NUMBER OF ATOMS'");
-        const long long n = std::stoll(next("the number of atoms"));
-        const std::string bounds = next("ITEM: BOX BOUNDS");
-        if (bounds.rfind("ITEM: BOX BOUNDS", 0) != 0)
-          fail(file, n_line, "expected 'ITEM: BOX BOUNDS'");
+        f.timestep = std::stoll(lines.next("the timestep"));
+        lines.expect("ITEM: NUMBER OF ATOMS", "expected 'ITEM: NUMBER OF ATOMS'");
+        const long long   n      = std::stoll(lines.next("the number of atoms"));
+        const std::string bounds = lines.expect("ITEM: BOX BOUNDS", "expected 'ITEM: BOX BOUNDS'");
         {
           std::istringstream bs(bounds.substr(16));
           std::string        flag;
@@ -168,17 +206,15 @@ namespace granulo::dem
             {
               if (bs >> flag)
                 f.box.periodic[k] = flag == "pp";
-              std::istringstream ls(next("box bounds"));
+              std::istringstream ls(lines.next("box bounds"));
               double             a, b;
               if (!(ls >> a >> b))
-                fail(file, n_line, "expected 'lo hi'");
+                lines.error("expected 'lo hi'");
               f.box.lo[k]     = a;
               f.box.length[k] = b - a;
             }
         }
-        const std::string atoms = next("ITEM: ATOMS");
-        if (atoms.rfind("ITEM: ATOMS", 0) != 0)
-          fail(file, n_line, "expected 'ITEM: ATOMS'");
+        const std::string atoms = lines.expect("ITEM: ATOMS", "expected 'ITEM: ATOMS'");
         std::istringstream       hs(atoms.substr(11));
         std::vector<std::string> cols;
         for (std::string c; hs >> c;)
@@ -202,14 +238,14 @@ namespace granulo::dem
             c_s = static_cast<int>(k);
         if (c_id < 0 || c_type < 0 || c_x < 0 || c_y < 0 || c_z < 0 || c_vx < 0 || c_vy < 0 ||
             c_vz < 0 || (c_r < 0 && c_d < 0))
-          fail(file, n_line, "dump needs columns id type x y z vx vy vz radius (or diameter)");
+          lines.error("dump needs columns id type x y z vx vy vz radius (or diameter)");
         std::vector<double> v(cols.size());
         for (long long a = 0; a < n; ++a)
           {
-            std::istringstream ls(next("the atoms"));
+            std::istringstream ls(lines.next("the atoms"));
             for (auto &x : v)
               if (!(ls >> x))
-                fail(file, n_line, "expected " + std::to_string(cols.size()) + " columns");
+                lines.error("expected " + std::to_string(cols.size()) + " columns");
             const double d     = c_r >= 0 ? 2 * v[c_r] : v[c_d];
             const int    type  = static_cast<int>(v[c_type]);
             const int    group = type == frozen_type ? 0 : free_particle;
@@ -229,43 +265,26 @@ namespace granulo::dem
   }
   std::vector<ContactFrame> read_lammps_contact_dump(const std::string &file)
   {
-    std::ifstream in(file);
-    if (!in)
-      fail(file, 0, "cannot open LAMMPS contact dump file");
+    DumpLines                 lines(file, "LAMMPS contact dump file");
     std::vector<ContactFrame> frames;
-    std::string               line;
-    long                      n_line = 0;
-    auto next = [&](const char *what) {
-      if (!std::getline(in, line))
-        fail(file, n_line, std::string("file ends before ") + what);
-      ++n_line;
-      return line;
-    };
-    while (std::getline(in, line))
+    while (lines.next_frame())
       {
-        ++n_line;
-        if (blank(line))
-          continue;
-        if (line.rfind("ITEM: TIMESTEP", 0) != 0)
-          fail(file, n_line, "expected 'ITEM: TIMESTEP'");
         ContactFrame f;
-        f.timestep = std::stoll(next("the timestep"));
-        if (next("ITEM: NUMBER OF ENTRIES").rfind("ITEM: NUMBER OF ENTRIES", 0) != 0)
-          fail(file, n_line, "expected 'ITEM: NUMBER OF ENTRIES' (a dump local file)");
-        const long long n = std::stoll(next("the number of entries"));
-        if (next("ITEM: BOX BOUNDS").rfind("ITEM: BOX BOUNDS", 0) != 0)
-          fail(file, n_line, "expected 'ITEM: BOX BOUNDS'");
+        f.timestep = std::stoll(lines.next("the timestep"));
+        lines.expect("ITEM: NUMBER OF ENTRIES",
+                     "expected 'ITEM: NUMBER OF ENTRIES' (a dump local file)");
+        const long long n = std::stoll(lines.next("the number of entries"));
+        lines.expect("ITEM: BOX BOUNDS", "expected 'ITEM: BOX BOUNDS'");
         for (int k = 0; k < 3; ++k)
-          next("box bounds");
-        if (next("ITEM: ENTRIES").rfind("ITEM: ENTRIES", 0) != 0)
-          fail(file, n_line, "expected 'ITEM: ENTRIES'");
+          lines.next("box bounds");
+        lines.expect("ITEM: ENTRIES", "expected 'ITEM: ENTRIES'");
         for (long long a = 0; a < n; ++a)
           {
-            std::istringstream ls(next("the entries"));
+            std::istringstream ls(lines.next("the entries"));
             double             i, j;
             DumpContact        c;
             if (!(ls >> i >> j >> c.force_on_i.x >> c.force_on_i.y >> c.force_on_i.z))
-              fail(file, n_line, "expected 'id_I id_J fx fy fz'");
+              lines.error("expected 'id_I id_J fx fy fz'");
             c.id_i = static_cast<std::int64_t>(i);
             c.id_j = static_cast<std::int64_t>(j);
             f.contacts.push_back(c);

@@ -132,7 +132,8 @@ namespace granulo::fem
     /// Root mean square of the Jacobi-scaled residual, omega relative to
     /// the wall speed: the merit function of the globalisation.
     double scaled_residual_rms(const dealii::Vector<double> &R) const;
-    /// One damped Newton step; @p frozen_component >= 0 keeps
+    /// Assemble, and unless the scaled residual @p norm is already below
+    /// @p tolerance, take one Newton step with backtracking; @p frozen_component >= 0 keeps
     /// that component fixed (Picard half-steps). Returns the step length, 0 if the
     /// residual is already below @p tolerance, -1 on failure.
     double newton_step(int frozen_component, double tolerance, double &norm);
