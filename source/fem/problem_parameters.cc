@@ -176,6 +176,11 @@ namespace granulo::fem
                       "Cells across the gap (1D) or along r / x (2D).");
     prm.declare_entry("Number of cells along z", "8", Integer(1),
                       "2D only: cells along the height.");
+    prm.declare_entry("Mesh grading", "1", Double(1., 1e6),
+                      "Ratio of the largest to the smallest cell across the "
+                      "gap (>= 1); cells grow geometrically from the inner "
+                      "(annulus) or bottom (plane shear) wall, where the "
+                      "shear band lies. 1: uniform.");
     prm.leave_subsection();
   }
 
@@ -187,6 +192,7 @@ namespace granulo::fem
     degree          = prm.get_integer("Degree");
     n_cells         = prm.get_integer("Number of cells");
     n_cells_along_z = prm.get_integer("Number of cells along z");
+    mesh_grading    = prm.get_double("Mesh grading");
     prm.leave_subsection();
   }
 

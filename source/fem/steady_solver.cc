@@ -124,7 +124,7 @@ namespace granulo::fem
   }
 
   template <int dim>
-  double SteadySolver<dim>::wall_velocity(unsigned int id) const
+  double SteadySolver<dim>::prescribed_velocity(unsigned int id) const
   {
     const auto &bc = params.boundary;
     if (params.geometry.type == GeometryParameters::Type::plane_shear)
@@ -134,26 +134,57 @@ namespace granulo::fem
   }
 
   template <int dim>
+  double SteadySolver<dim>::rigid_velocity() const
+  {
+    // The equations see only grad omega, so the unknown is the velocity
+    // relative to the wall far from the shear band (outer cylinder; bottom
+    // of a plane-shear layer, where the pressure is highest): the creeping
+    // tail then tends to 0 and keeps relative accuracy, instead of being a
+    // difference of 1e-11 on top of the wall speed.
+    return prescribed_velocity(
+      params.geometry.type == GeometryParameters::Type::plane_shear ? 0 : 1);
+  }
+
+  template <int dim>
+  double SteadySolver<dim>::wall_velocity(unsigned int id) const
+  {
+    return velocity_factor * (prescribed_velocity(id) - rigid_velocity());
+  }
+
+  template <int dim>
   void SteadySolver<dim>::make_grid()
   {
     const auto &g = params.geometry;
     const auto &d = params.discretization;
     triangulation.clear();
+    // Cell sizes along the gap grow geometrically from the inner (or
+    // bottom) wall by the factor q, with h_last / h_first = Mesh grading:
+    // the shear band sits at that wall and can be far thinner than a grain.
+    const bool   planar = g.type == GeometryParameters::Type::plane_shear;
+    const double a      = planar ? 0. : g.inner_radius;
+    const double b      = planar ? g.height : g.outer_radius;
+    const unsigned int n = d.n_cells;
+    std::vector<double> steps(n, (b - a) / n);
+    if (n > 1 && d.mesh_grading != 1.)
+      {
+        const double q   = std::pow(d.mesh_grading, 1. / (n - 1));
+        double       sum = 0;
+        for (unsigned int i = 0; i < n; ++i)
+          sum += (steps[i] = std::pow(q, i));
+        for (auto &h : steps)
+          h *= (b - a) / sum;
+      }
     if constexpr (dim == 1)
-      {
-        const bool   planar = g.type == GeometryParameters::Type::plane_shear;
-        const double a      = planar ? 0. : g.inner_radius;
-        const double b      = planar ? g.height : g.outer_radius;
-        GridGenerator::subdivided_hyper_cube(triangulation, d.n_cells, a, b,
-                                             true);
-      }
+      GridGenerator::subdivided_hyper_rectangle(triangulation, {steps},
+                                                Point<dim>(a), Point<dim>(b),
+                                                true);
     else
-      {
-        GridGenerator::subdivided_hyper_rectangle(
-          triangulation, {d.n_cells, d.n_cells_along_z},
-          Point<dim>(g.inner_radius, 0.), Point<dim>(g.outer_radius, g.height),
-          true);
-      }
+      GridGenerator::subdivided_hyper_rectangle(
+        triangulation,
+        {steps, std::vector<double>(d.n_cells_along_z,
+                                    g.height / d.n_cells_along_z)},
+        Point<dim>(g.inner_radius, 0.), Point<dim>(g.outer_radius, g.height),
+        true);
   }
 
   template <int dim>
@@ -261,6 +292,7 @@ namespace granulo::fem
     const double s_mid     = planar ? 1. : centre[0];
     const double gamma_dot = s_mid * std::abs(u_b - u_a) / (b - a);
     const double C         = params.rheology.inverse_time_scale(pressure(centre));
+    initial_inertial_number = std::max(gamma_dot / C, 1e-12);
     const double I_guess   = std::max(gamma_dot / C, 1e-8);
     const double g_guess   = C * I_guess / params.rheology.mu_of_I(I_guess);
 
@@ -602,8 +634,15 @@ namespace granulo::fem
             best_norm  = n;
             best_alpha = alpha;
           }
-        if (!params.solver.line_search || n <= (1. - 1e-4 * alpha) * merit0)
-          break;
+        // The root mean square merit reaches round-off while the relative
+        // residual of small omega values can still fall: a step that
+        // decreases either is accepted.
+        if (!params.solver.line_search || n <= (1. - 1e-4 * alpha) * merit0 ||
+            scaled_residual_norm(R_trial, trial) <= (1. - 1e-4 * alpha) * norm)
+          {
+            best_alpha = alpha;
+            break;
+          }
       }
     if (best_alpha == 0.)
       return -1.;
@@ -622,37 +661,68 @@ namespace granulo::fem
   template <int dim>
   SolveReport SteadySolver<dim>::solve_nonlocal_newton()
   {
-    // Continuation in the non-local amplitude A: with a cooperativity length
-    // of the order of the gap the fluidity is smooth and close to the
-    // uniform initial guess, and each smaller A starts from the previous
-    // solution. The step in ln A adapts: it shrinks when a stage fails
-    // (the stage is restarted from the last converged solution) and grows
-    // when a stage converges quickly.
+    // Continuation along a path t in [0, 1] that starts from an easy
+    // problem and ends at the requested one, both geometrically in t:
+    // - the non-local amplitude A starts at A_start = 0.08 gap/d, where the
+    //   cooperativity length is of the order of the gap and the fluidity is
+    //   smooth and close to the uniform initial guess;
+    // - the wall speeds start scaled so that the mean inertial number of the
+    //   initial guess lies in [1e-3, 3e-3]: creeping flows (mu near mu_s,
+    //   where g_loc and xi have their kinks) and near-mu_2 Jop flows are
+    //   reached from a moderate flow.
+    // When the speeds change by a factor rho, omega and g are both scaled
+    // by rho: the stress ratio, hence the stress field, is kept, which is
+    // exact where mu(I) is flat (creep) and a good predictor elsewhere.
+    // The step in t adapts: it shrinks when a stage fails (restarted from
+    // the last converged solution) and grows when a stage converges fast.
     const double A_target = params.rheology.A;
     const auto  &g        = params.geometry;
     const double gap      = g.type == GeometryParameters::Type::plane_shear ?
                               g.height :
                               g.outer_radius - g.inner_radius;
-    double A_smooth = 0.08 * gap / params.material.grain_diameter;
-    if (A_target >= A_smooth)
+    double A_start = std::max(A_target, 0.08 * gap / params.material.grain_diameter);
+    const double speed_start =
+      std::clamp(initial_inertial_number, 1e-3, 3e-3) / initial_inertial_number;
+    if (A_start == A_target && std::abs(std::log(speed_start)) < 1e-12)
       return solve_newton();
 
+    auto move_to = [&](const double t_new, const double t_old) {
+      params.rheology.A = A_start * std::pow(A_target / A_start, t_new);
+      const double ratio =
+        std::pow(speed_start, 1. - t_new) / std::pow(speed_start, 1. - t_old);
+      velocity_factor = std::pow(speed_start, 1. - t_new);
+      for (unsigned int i = 0; i < solution.size(); ++i)
+        if (!is_h_dof.empty() && is_h_dof[i])
+          solution[i] += std::log(ratio);
+        else
+          solution[i] *= ratio;
+      velocity_scale *= ratio;
+      apply_boundary_values(solution);
+    };
+
+    // The initial guess is remade at the starting speeds, so that its
+    // uniform fluidity matches them.
+    velocity_factor = speed_start;
+    set_initial_guess();
+    params.rheology.A = A_start;
+    const Vector<double> initial_guess        = solution;
+    const double         start_velocity_scale = velocity_scale;
+
     SolveReport    total;
-    double         log_span = std::log(A_smooth / A_target);
     unsigned int   smoother_starts = 0;
-    const Vector<double> initial_guess = solution;
     double         t = 0., dt = 0.25;
     Vector<double> last_converged;
     bool           first = true;
     while (true)
       {
         const double t_next = first ? 0. : std::min(1., t + dt);
-        params.rheology.A   = A_smooth * std::exp(-log_span * t_next);
-        const bool final    = t_next >= 1.;
+        last_converged      = solution;
+        move_to(t_next, t);
+        const bool final = t_next >= 1.;
         if (params.solver.verbose)
           std::cout << "  continuation: A = " << std::defaultfloat
-                    << std::setprecision(4) << params.rheology.A << std::endl;
-        last_converged = solution;
+                    << std::setprecision(4) << params.rheology.A
+                    << ", wall speeds x " << velocity_factor << std::endl;
         SolveReport stage =
           newton_iterations(final ? params.solver.tolerance : 1e-6,
                             final ? params.solver.max_iterations : 30);
@@ -665,35 +735,38 @@ namespace granulo::fem
                 total.converged = true;
                 return total;
               }
-            if (!first)
-              {
-                t = t_next;
-                if (stage.iterations < 8)
-                  dt *= 1.5;
-              }
+            if (!first && stage.iterations < 8)
+              dt *= 1.5;
+            t     = t_next;
             first = false;
+            continue;
           }
-        else
+        if (first && smoother_starts < 3)
           {
-            solution = last_converged;
-            if (first && smoother_starts < 3)
-              {
-                // Start from an even smoother problem.
-                ++smoother_starts;
-                A_smooth *= 4.;
-                log_span = std::log(A_smooth / A_target);
-                solution = initial_guess;
-                continue;
-              }
-            dt *= 0.5;
-            if (first || dt < 1e-3 || total.iterations > 50 * params.solver.max_iterations)
-              {
-                params.rheology.A     = A_target;
-                total.failure_reason  = stage.failure_reason + " (continuation in "
-                                       "Nonlocal amplitude stalled at A = " +
-                                       format(A_smooth * std::exp(-log_span * t)) + ")";
-                return total;
-              }
+            // Start from an even smoother problem.
+            ++smoother_starts;
+            A_start *= 4.;
+            params.rheology.A = A_start;
+            solution          = initial_guess;
+            velocity_scale    = start_velocity_scale;
+            continue;
+          }
+        // Back to the last converged point, with a shorter step.
+        solution = last_converged;
+        move_to(t, t_next);
+        // move_to rescaled last_converged once more: undo by restoring.
+        solution = last_converged;
+        dt *= 0.5;
+        if (first || dt < 1e-3 ||
+            total.iterations > 50 * params.solver.max_iterations)
+          {
+            total.failure_reason =
+              stage.failure_reason + " (continuation stalled at A = " +
+              format(params.rheology.A) + ", wall speeds x " +
+              format(velocity_factor) + ")";
+            params.rheology.A = A_target;
+            velocity_factor   = 1.;
+            return total;
           }
       }
   }
@@ -885,7 +958,8 @@ namespace granulo::fem
     std::vector<Tensor<1, dim>> gradients(fe->n_components());
     VectorTools::point_gradient(mapping, dof_handler, solution, p, gradients);
     return derive<dim>(params, p, radial_weight(p), pressure(p),
-                       values[omega_component], gradients[omega_component],
+                       values[omega_component] + rigid_velocity(),
+                       gradients[omega_component],
                        nonlocal() ? values[h_component] : 0., nonlocal());
   }
 
@@ -908,7 +982,8 @@ namespace granulo::fem
         {
           const Point<dim> &x = fe_values.quadrature_point(q);
           PointValues       v = derive<dim>(params, x, radial_weight(x),
-                                      pressure(x), omega_values[q],
+                                      pressure(x),
+                                      omega_values[q] + rigid_velocity(),
                                       grad_omega[q], h_values[q], nonlocal());
           samples.emplace_back(x[0], v);
         }
@@ -965,7 +1040,12 @@ namespace granulo::fem
                                         "v_x"};
     if (nonlocal())
       names.push_back("log_g");
-    data_out.add_data_vector(solution, names);
+    Vector<double> absolute = solution;
+    for (const auto i : DoFTools::extract_dofs(
+           dof_handler,
+           fe->component_mask(FEValuesExtractors::Scalar(omega_component))))
+      absolute[i] += rigid_velocity();
+    data_out.add_data_vector(absolute, names);
     data_out.build_patches(fe->degree);
     const std::string vtu = "solution.vtu";
     std::ofstream     out(directory + "/" + vtu);

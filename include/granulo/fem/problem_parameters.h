@@ -93,6 +93,7 @@ namespace granulo::fem
     unsigned int degree          = 3;
     unsigned int n_cells         = 120;
     unsigned int n_cells_along_z = 8;
+    double       mesh_grading    = 1.;
 
     static void declare_parameters(dealii::ParameterHandler &prm);
     void parse_parameters(dealii::ParameterHandler &prm,

@@ -116,6 +116,12 @@ namespace granulo::fem
     void apply_boundary_values(dealii::Vector<double> &u) const;
     double pressure(const dealii::Point<dim> &p) const;
     double radial_weight(const dealii::Point<dim> &p) const;
+    /// Wall speed from the parameters.
+    double prescribed_velocity(unsigned int boundary_id) const;
+    /// Speed of the wall far from the shear band, subtracted from the unknown.
+    double rigid_velocity() const;
+    /// Dirichlet value of the unknown: (prescribed - rigid) x continuation
+    /// factor.
     double wall_velocity(unsigned int boundary_id) const;
     bool   velocity_prescribed_on(unsigned int boundary_id) const;
 
@@ -162,6 +168,10 @@ namespace granulo::fem
     /// true for the dofs of h = ln g (empty in the local model).
     std::vector<bool>            is_h_dof;
     double                       velocity_scale = 1.;
+    /// Continuation: factor on every prescribed wall speed (1 at the end).
+    double                       velocity_factor = 1.;
+    /// Mean inertial number of the straight initial profile.
+    double                       initial_inertial_number = 1e-3;
     mutable bool                 hit_jop_cap    = false;
   };
 } // namespace granulo::fem
