@@ -1,6 +1,7 @@
 #!/bin/bash
 # Error against the independent reference vs DoFs vs time for the default
-# non-local Couette case, degrees 1-4, and Newton vs Picard.
+# non-local Couette case (mesh grading of the example), degrees 1-4, and
+# Newton vs Picard on the default and the creep (1e-5 rad/s) cases.
 #   bench/couette-1d/run.sh [build/bin/granulo]
 set -eu
 granulo=${1:-build/bin/granulo}
@@ -30,13 +31,18 @@ for degree in 1 2 3 4; do
 done
 
 echo
-printf "%-8s %-10s %-10s %-12s\n" method iterations solve_s final_residual
-for method in newton picard; do
-  out="$work/$method"
-  "$granulo" solve "$prm" --set "Nonlinear solver/Method=$method" \
-    --set "Nonlinear solver/Maximum iterations=5000" \
-    --set "Nonlinear solver/Verbose=false" --set "Output/Directory=$out" > /dev/null
-  printf "%-8s %-10s %-10.4f %-12s\n" "$method" "$(field "$out" newton_iterations)" \
-    "$(field "$out" wall_time_s)" \
-    "$(/usr/bin/python3 -c "import json; print('%.2e' % json.load(open('$out/summary.json'))['residual_history'][-1])")"
+printf "%-8s %-8s %-10s %-10s %-12s\n" case method iterations solve_s final_residual
+for case in default creep; do
+  speed=1
+  [ $case = creep ] && speed=1e-5
+  for method in newton picard; do
+    out="$work/$case-$method"
+    "$granulo" solve "$prm" --set "Nonlinear solver/Method=$method" \
+      --set "Boundary conditions/Inner wall angular velocity=$speed" \
+      --set "Nonlinear solver/Maximum iterations=20000" \
+      --set "Nonlinear solver/Verbose=false" --set "Output/Directory=$out" > /dev/null
+    printf "%-8s %-8s %-10s %-10.4f %-12s\n" "$case" "$method" "$(field "$out" newton_iterations)" \
+      "$(field "$out" wall_time_s)" \
+      "$(/usr/bin/python3 -c "import json; print('%.2e' % json.load(open('$out/summary.json'))['residual_history'][-1])")"
+  done
 done

@@ -150,30 +150,84 @@ TEST(Solutions, LocalCouetteConvergesToClosedForm)
     }
 }
 
-TEST(Solutions, NonlocalCouetteMatchesIndependentReference)
+namespace
 {
-  const Reference ref =
-    read_reference("validation/couette-1d/reference/default.csv");
-  auto            p = read_prm("prm/couette-1d-nonlocal.prm");
+  struct ReferenceCase
+  {
+    std::string              name;
+    std::vector<std::string> overrides;
+    double                   velocity_tolerance; // about 3x the measured error
+    double                   mu_w_tolerance;
+  };
+
+  std::ostream &operator<<(std::ostream &out, const ReferenceCase &c)
+  {
+    return out << c.name;
+  }
+
+  class NonlocalCouette : public ::testing::TestWithParam<ReferenceCase>
+  {};
+} // namespace
+
+// The bundled example with only the physical parameters of each case
+// changed (no solver tuning), against the independent Riccati reference of
+// validation/couette-1d: relative error in v_theta wherever
+// |v_theta| / v_wall >= 1e-10, and the wall stress ratio from the torque.
+TEST_P(NonlocalCouette, MatchesIndependentReference)
+{
+  const auto     &c   = GetParam();
+  const Reference ref = read_reference("validation/couette-1d/reference/" +
+                                       c.name + ".csv");
+  auto            p   = read_prm("prm/couette-1d-nonlocal.prm", c.overrides);
   SteadySolver<1> solver(p);
   solver.setup();
   ASSERT_TRUE(solver.solve().converged);
 
-  const double v_wall  = 0.06 * 1.;
+  const double R_in   = ref.meta.at("R_in");
+  const double v_wall = std::max(std::abs(R_in * ref.meta.at("Omega_in")),
+                                 std::abs(ref.meta.at("R_out") *
+                                          ref.meta.at("Omega_out")));
   double       max_rel = 0;
   unsigned int n       = 0;
   for (std::size_t i = 0; i < ref.r.size(); ++i)
-    if (ref.v_theta[i] / v_wall >= 1e-10 && ref.r[i] > 0.06)
+    if (std::abs(ref.v_theta[i]) / v_wall >= 1e-10)
       {
         const auto v = solver.point_values(dealii::Point<1>(ref.r[i]));
         max_rel = std::max(max_rel, std::abs(v.velocity / ref.v_theta[i] - 1));
         ++n;
       }
   EXPECT_GT(n, 100u);
-  // Issue 2 target: 1e-6 relative wherever v/v_wall >= 1e-10 with the
-  // bundled example (degree 4, 240 cells); measured 3.1e-7.
-  EXPECT_LT(max_rel, 1e-6);
-  const double mu_fe =
-    solver.wall_loads()["inner"] / (2 * M_PI * 0.06 * 0.06 * 1e4);
-  EXPECT_NEAR(mu_fe / ref.meta.at("mu_w"), 1., 1e-7);
+  EXPECT_LT(max_rel, c.velocity_tolerance);
+  const double mu_fe = solver.wall_loads()["inner"] /
+                       (2 * M_PI * R_in * R_in * ref.meta.at("P"));
+  EXPECT_NEAR(mu_fe / ref.meta.at("mu_w"), 1., c.mu_w_tolerance);
 }
+
+// Issue 2 target for the default example: 1e-6 (measured 1.4e-7).
+INSTANTIATE_TEST_SUITE_P(
+  HardCases,
+  NonlocalCouette,
+  ::testing::Values(
+    ReferenceCase{"default", {}, 1e-6, 1e-7},
+    ReferenceCase{"default-jop", {"Rheology/Local law=jop"}, 1.5e-6, 1e-7},
+    ReferenceCase{"creep",
+                  {"Boundary conditions/Inner wall angular velocity=1e-5"},
+                  1e-6, 1e-7},
+    ReferenceCase{"fast-jop",
+                  {"Rheology/Local law=jop",
+                   "Boundary conditions/Inner wall angular velocity=400"},
+                  3e-5, 3e-6},
+    ReferenceCase{"wide-gap", {"Geometry/Outer radius=0.46"}, 3e-6, 1e-7},
+    ReferenceCase{"A-0.05", {"Rheology/Nonlocal amplitude=0.05"}, 2e-5, 1e-6},
+    ReferenceCase{"A-5", {"Rheology/Nonlocal amplitude=5"}, 1e-6, 1e-7},
+    ReferenceCase{"outer-rotating",
+                  {"Boundary conditions/Inner wall angular velocity=0",
+                   "Boundary conditions/Outer wall angular velocity=1"},
+                  1e-6, 1e-7}),
+  [](const auto &info) {
+    std::string n = info.param.name;
+    for (auto &ch : n)
+      if (!std::isalnum(static_cast<unsigned char>(ch)))
+        ch = '_';
+    return n;
+  });
