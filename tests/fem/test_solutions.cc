@@ -231,3 +231,39 @@ INSTANTIATE_TEST_SUITE_P(
         ch = '_';
     return n;
   });
+
+TEST(Solutions, TwoDimensionalAnnulusWithFreeEndsReducesToTheRadialProblem)
+{
+  // Meridional (r,z) solver on a cell whose bottom and top are traction
+  // free with zero fluidity flux, under uniform pressure: the flow cannot
+  // depend on z, so the 2D solution must be the 1D one (same radial mesh).
+  const std::vector<std::string> common = {"Discretization/Degree=2",
+                                           "Discretization/Number of cells=60"};
+  auto p1 = read_prm("prm/couette-1d-nonlocal.prm", common);
+  auto overrides = common;
+  overrides.push_back("Dimension=2");
+  overrides.push_back("Geometry/Height=0.01");
+  overrides.push_back("Discretization/Number of cells along z=2");
+  auto p2 = read_prm("prm/couette-1d-nonlocal.prm", overrides);
+
+  SteadySolver<1> radial(p1);
+  radial.setup();
+  ASSERT_TRUE(radial.solve().converged);
+  SteadySolver<2> meridional(p2);
+  meridional.setup();
+  ASSERT_TRUE(meridional.solve().converged);
+
+  const double torque_1d = radial.wall_loads()["inner"];
+  const double torque_2d = meridional.wall_loads()["inner"] / 0.01;
+  EXPECT_NEAR(torque_2d / torque_1d, 1., 1e-8);
+  EXPECT_NEAR(meridional.wall_loads()["outer"] / meridional.wall_loads()["inner"],
+              -1., 1e-8);
+  for (const double r : {0.0605, 0.063, 0.07, 0.09})
+    for (const double z : {0.001, 0.005, 0.0099})
+      {
+        const auto v1 = radial.point_values(dealii::Point<1>(r));
+        const auto v2 = meridional.point_values(dealii::Point<2>(r, z));
+        EXPECT_NEAR(v2.velocity / v1.velocity, 1., 1e-7) << r << ", " << z;
+        EXPECT_NEAR(v2.g / v1.g, 1., 1e-7) << r << ", " << z;
+      }
+}
