@@ -205,7 +205,7 @@ namespace granulo::fem
                       "exact Jacobian and a backtracking line search. "
                       "picard: alternate an omega solve at fixed g and a "
                       "g step at fixed omega (baseline).");
-    prm.declare_entry("Tolerance", "1e-10", Double(0.),
+    prm.declare_entry("Tolerance", "1e-12", Double(0.),
                       "Stop when the scaled residual (largest relative "
                       "Jacobi-scaled correction over all unknowns) is below "
                       "this [-].");

@@ -138,8 +138,11 @@ TEST(Solutions, LocalCouetteConvergesToClosedForm)
       double error = 0;
       for (const auto &v : solver.profile())
         error = std::max(error, std::abs(v.omega - omega(mu_w, v.coordinate)));
-      const double mu_fe = solver.wall_loads()["inner"] /
-                           (2 * M_PI * R_in * R_in * 1e4);
+      const auto   loads = solver.wall_loads();
+      const double mu_fe = loads.at("inner") / (2 * M_PI * R_in * R_in * 1e4);
+      // Equilibrium: the walls' torques balance (regression: at a
+      // tolerance of 1e-10 the rigid zone left a 1.4e-4 imbalance).
+      EXPECT_NEAR(loads.at("outer") / loads.at("inner"), -1., 1e-9);
       EXPECT_LT(error, previous_error) << cells << " cells, I_reg " << reg;
       previous_error = error;
       if (cells == "960")
@@ -198,8 +201,10 @@ TEST_P(NonlocalCouette, MatchesIndependentReference)
       }
   EXPECT_GT(n, 100u);
   EXPECT_LT(max_rel, c.velocity_tolerance);
-  const double mu_fe = solver.wall_loads()["inner"] /
-                       (2 * M_PI * R_in * R_in * ref.meta.at("P"));
+  const auto   loads = solver.wall_loads();
+  EXPECT_NEAR(loads.at("outer") / loads.at("inner"), -1., 1e-9);
+  const double mu_fe =
+    loads.at("inner") / (2 * M_PI * R_in * R_in * ref.meta.at("P"));
   EXPECT_NEAR(mu_fe / ref.meta.at("mu_w"), 1., c.mu_w_tolerance);
 }
 

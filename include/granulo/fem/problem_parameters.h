@@ -109,7 +109,7 @@ namespace granulo::fem
       picard
     };
     Method       method         = Method::newton;
-    double       tolerance      = 1e-10;
+    double       tolerance      = 1e-12;
     unsigned int max_iterations = 200;
     bool         line_search    = true;
     bool         verbose        = true;
