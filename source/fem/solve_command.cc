@@ -97,6 +97,7 @@ namespace granulo::fem
       summary["residual_history"] = report.residual_history;
       summary["step_lengths"]     = report.step_lengths;
       summary["n_dofs"]           = solver.n_dofs();
+      summary["linear_solves"]    = report.linear_solves;
       summary["wall_time_s"]      = report.wall_time_s;
       summary["model"]            = p.rheology.model_name();
       summary["local_law"]        = p.rheology.law_name();

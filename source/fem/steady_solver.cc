@@ -337,7 +337,8 @@ namespace granulo::fem
     const Vector<double>            &u,
     const AffineConstraints<double> *constraints,
     MatrixType                      *matrix,
-    Vector<double>                  &rhs) const
+    Vector<double>                  &rhs,
+    const Vector<double>            *frozen_stress_ratio) const
   {
     const Rheology    &rh = params.rheology;
     const QGauss<dim>  quadrature(fe->degree + 2);
@@ -354,6 +355,8 @@ namespace granulo::fem
     const FEValuesExtractors::Scalar h(h_component);
     std::vector<Tensor<1, dim>>      grad_omega(n_q), grad_h(n_q);
     std::vector<double>              h_values(n_q);
+    std::vector<Tensor<1, dim>>      frozen_grad_omega(n_q);
+    std::vector<double>              frozen_h(n_q);
     const double mu_cap = rh.mu_2 - rh.jop_cap * (rh.mu_2 - rh.mu_s);
     hit_jop_cap         = false;
 
@@ -372,6 +375,13 @@ namespace granulo::fem
           {
             fe_values[h].get_function_values(u, h_values);
             fe_values[h].get_function_gradients(u, grad_h);
+            if (frozen_stress_ratio)
+              {
+                fe_values[omega].get_function_gradients(*frozen_stress_ratio,
+                                                        frozen_grad_omega);
+                fe_values[h].get_function_values(*frozen_stress_ratio,
+                                                 frozen_h);
+              }
           }
 
         for (unsigned int q = 0; q < n_q; ++q)
@@ -413,11 +423,22 @@ namespace granulo::fem
 
             const double g     = std::exp(h_values[q]);
             const double inv_g = 1. / g;
-            const double a     = s * grad_omega[q].norm() * inv_g;
-            const double mu    = std::sqrt(a * a + mu_smoothing * mu_smoothing);
-            const Tensor<1, dim> dmu_dgrad = (s2 * inv_g * inv_g / mu) *
-                                             grad_omega[q];
-            const double dmu_dh = -a * a / mu;
+            double       mu;
+            Tensor<1, dim> dmu_dgrad;
+            double         dmu_dh = 0.;
+            if (frozen_stress_ratio)
+              {
+                const double a = s * frozen_grad_omega[q].norm() *
+                                 std::exp(-frozen_h[q]);
+                mu = std::sqrt(a * a + mu_smoothing * mu_smoothing);
+              }
+            else
+              {
+                const double a = s * grad_omega[q].norm() * inv_g;
+                mu        = std::sqrt(a * a + mu_smoothing * mu_smoothing);
+                dmu_dgrad = (s2 * inv_g * inv_g / mu) * grad_omega[q];
+                dmu_dh    = -a * a / mu;
+              }
             if (rh.law == Rheology::Law::jop && mu > mu_cap)
               hit_jop_cap = true;
 
@@ -606,6 +627,7 @@ namespace granulo::fem
       {
         return -1.;
       }
+    ++linear_solves;
     Vector<double> delta(solution.size());
     direct.vmult(delta, residual);
     constraints.distribute(delta);
@@ -649,6 +671,80 @@ namespace granulo::fem
     scaled_delta.equ(best_alpha, delta);
     solution -= scaled_delta;
     return best_alpha;
+  }
+
+  template <int dim>
+  bool SteadySolver<dim>::predict_fluidity(const double tolerance)
+  {
+    // When A or the wall speeds change, ln g in the creeping tail has to
+    // move by decades, and Newton moves it by O(1) per iteration there: the
+    // momentum equation is linearised in 1/g = exp(-h). But with mu frozen,
+    // g - xi^2(mu) lap g = g_loc(mu) is linear in g, and a Newton
+    // correction -delta of h = ln g is a relative correction of g:
+    // h += ln(1 - delta) converges in a few steps however many decades the
+    // creeping tail has to move (clipped at a factor 1e-4 per step where
+    // the linearisation would make g negative).
+    const Vector<double> start = solution;
+    assemble(true);
+    const double start_norm = scaled_residual_norm(residual, solution);
+    if (start_norm < tolerance)
+      return true;
+    double norm;
+    // omega at the current g (linear: a step that cannot lower the residual
+    // means it is already solved)
+    newton_step(h_component, 0., norm);
+    const Vector<double>             frozen      = solution;
+    const AffineConstraints<double> &constraints =
+      frozen_constraints[omega_component];
+    Vector<double> delta(solution.size());
+    for (unsigned int k = 0; k < 30; ++k)
+      {
+        assemble_system(solution, &constraints, &system_matrix, residual,
+                        &frozen);
+        SparseDirectUMFPACK direct;
+        try
+          {
+            direct.initialize(system_matrix);
+          }
+        catch (const ExceptionBase &)
+          {
+            break;
+          }
+        ++linear_solves;
+        direct.vmult(delta, residual);
+        constraints.distribute(delta);
+        double change = 0;
+        for (unsigned int i = 0; i < solution.size(); ++i)
+          if (is_h_dof[i] && delta[i] != 0)
+            {
+              const double dh = std::log(std::max(1. - delta[i], 1e-4));
+              solution[i] += dh;
+              change = std::max(change, std::abs(dh));
+            }
+        if (change < 1e-2)
+          break;
+      }
+    // omega again, at the predicted g: the stress ratio follows.
+    if (finite(solution))
+      {
+        newton_step(h_component, 0., norm);
+        if (finite(solution))
+          {
+            assemble(true);
+            const double predicted_norm =
+              scaled_residual_norm(residual, solution);
+            const bool better = predicted_norm < start_norm;
+            if (params.solver.verbose)
+              std::cout << "  fluidity predictor: residual " << std::scientific
+                        << std::setprecision(3) << start_norm << " -> "
+                        << predicted_norm << (better ? "" : ", discarded")
+                        << std::endl;
+            if (better)
+              return true;
+          }
+      }
+    solution = start;
+    return false;
   }
 
   template <int dim>
@@ -712,20 +808,37 @@ namespace granulo::fem
     unsigned int   smoother_starts = 0;
     double         t = 0., dt = 0.25;
     Vector<double> last_converged;
-    bool           first = true;
+    bool           first         = true;
     while (true)
       {
         const double t_next = first ? 0. : std::min(1., t + dt);
         last_converged      = solution;
+        const double A_before     = params.rheology.A;
+        const double speed_before = velocity_factor;
         move_to(t_next, t);
+        const bool amplitude_step =
+          std::abs(std::log(params.rheology.A / A_before)) >
+          std::abs(std::log(velocity_factor / speed_before));
         const bool final = t_next >= 1.;
         if (params.solver.verbose)
           std::cout << "  continuation: A = " << std::defaultfloat
                     << std::setprecision(4) << params.rheology.A
                     << ", wall speeds x " << velocity_factor << std::endl;
-        SolveReport stage =
-          newton_iterations(final ? params.solver.tolerance : 1e-6,
-                            final ? params.solver.max_iterations : 30);
+        // From a converged stage, the fluidity is predicted at the new A
+        // and speeds (predict_fluidity), and kept if it lowers the
+        // residual. A step mainly in A whose prediction does not is taken
+        // as too long and shortened at once: running Newton from there
+        // costs a stage's worth of iterations to fail. (Steps mainly in
+        // speed have the scaling predictor of move_to, good on its own.)
+        const double tolerance = final ? params.solver.tolerance : 1e-6;
+        const bool   skip_stage =
+          !first && !predict_fluidity(tolerance) && amplitude_step;
+        SolveReport stage;
+        if (skip_stage)
+          stage.failure_reason = "the fluidity predictor raised the residual";
+        else
+          stage = newton_iterations(tolerance,
+                                    final ? params.solver.max_iterations : 30);
         append_stage(total, stage);
         if (stage.converged)
           {
@@ -875,6 +988,7 @@ namespace granulo::fem
   SolveReport SteadySolver<dim>::solve()
   {
     Timer timer;
+    linear_solves = 0;
     SolveReport report;
     if (!nonlocal())
       report = solve_local();
@@ -889,7 +1003,8 @@ namespace granulo::fem
           "the stress ratio reached the Jop cap just below mu_2: the imposed "
           "wall speed needs mu >= mu_2 (reduce the speed or raise mu_2)";
       }
-    report.wall_time_s = timer.wall_time();
+    report.wall_time_s   = timer.wall_time();
+    report.linear_solves = linear_solves;
     return report;
   }
 

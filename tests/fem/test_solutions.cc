@@ -161,6 +161,9 @@ namespace
     std::vector<std::string> overrides;
     double                   velocity_tolerance; // about 3x the measured error
     double                   mu_w_tolerance;
+    /// About 1.5x the measured Newton iterations: guards the continuation
+    /// and its fluidity predictor against regressions.
+    unsigned int             iteration_budget;
   };
 
   std::ostream &operator<<(std::ostream &out, const ReferenceCase &c)
@@ -184,7 +187,9 @@ TEST_P(NonlocalCouette, MatchesIndependentReference)
   auto            p   = read_prm("prm/couette-1d-nonlocal.prm", c.overrides);
   SteadySolver<1> solver(p);
   solver.setup();
-  ASSERT_TRUE(solver.solve().converged);
+  const SolveReport report = solver.solve();
+  ASSERT_TRUE(report.converged);
+  EXPECT_LE(report.iterations, c.iteration_budget);
 
   const double R_in   = ref.meta.at("R_in");
   const double v_wall = std::max(std::abs(R_in * ref.meta.at("Omega_in")),
@@ -213,22 +218,22 @@ INSTANTIATE_TEST_SUITE_P(
   HardCases,
   NonlocalCouette,
   ::testing::Values(
-    ReferenceCase{"default", {}, 1e-6, 1e-7},
-    ReferenceCase{"default-jop", {"Rheology/Local law=jop"}, 1.5e-6, 1e-7},
+    ReferenceCase{"default", {}, 1e-6, 1e-7, 40},
+    ReferenceCase{"default-jop", {"Rheology/Local law=jop"}, 1.5e-6, 1e-7, 45},
     ReferenceCase{"creep",
                   {"Boundary conditions/Inner wall angular velocity=1e-5"},
-                  1e-6, 1e-7},
+                  1e-6, 1e-7, 70},
     ReferenceCase{"fast-jop",
                   {"Rheology/Local law=jop",
                    "Boundary conditions/Inner wall angular velocity=400"},
-                  3e-5, 3e-6},
-    ReferenceCase{"wide-gap", {"Geometry/Outer radius=0.46"}, 3e-6, 1e-7},
-    ReferenceCase{"A-0.05", {"Rheology/Nonlocal amplitude=0.05"}, 2e-5, 1e-6},
-    ReferenceCase{"A-5", {"Rheology/Nonlocal amplitude=5"}, 1e-6, 1e-7},
+                  3e-5, 3e-6, 160},
+    ReferenceCase{"wide-gap", {"Geometry/Outer radius=0.46"}, 3e-6, 1e-7, 90},
+    ReferenceCase{"A-0.05", {"Rheology/Nonlocal amplitude=0.05"}, 2e-5, 1e-6, 130},
+    ReferenceCase{"A-5", {"Rheology/Nonlocal amplitude=5"}, 1e-6, 1e-7, 25},
     ReferenceCase{"outer-rotating",
                   {"Boundary conditions/Inner wall angular velocity=0",
                    "Boundary conditions/Outer wall angular velocity=1"},
-                  1e-6, 1e-7}),
+                  1e-6, 1e-7, 40}),
   [](const auto &info) {
     std::string n = info.param.name;
     for (auto &ch : n)

@@ -48,6 +48,8 @@ namespace granulo::fem
     std::vector<double> continuation_stages;
     std::string         failure_reason;
     double              wall_time_s = 0;
+    /// Sparse LU factorisations, all stages and predictors included.
+    unsigned int        linear_solves = 0;
   };
 
   /// Steady solver for omega (or v_x) and, in the non-local model, the
@@ -129,7 +131,9 @@ namespace granulo::fem
     void assemble_system(const dealii::Vector<double>        &u,
                          const dealii::AffineConstraints<double> *constraints,
                          MatrixType                          *matrix,
-                         dealii::Vector<double>              &rhs) const;
+                         dealii::Vector<double>              &rhs,
+                         const dealii::Vector<double> *frozen_stress_ratio =
+                           nullptr) const;
 
     /// Scaled residual: max_i |R_i| / (|J_ii| scale_i), see the
     /// Tolerance parameter.
@@ -144,6 +148,12 @@ namespace granulo::fem
     /// residual is already below @p tolerance, -1 on failure.
     double newton_step(int frozen_component, double tolerance, double &norm);
     SolveReport solve_newton();
+    /// Continuation predictor: omega at the current g, then g from the
+    /// fluidity equation with mu frozen (linear in g), then omega again.
+    /// Kept only if it lowers the scaled residual; returns false, leaving
+    /// the solution unchanged, if not (true at once if the residual is
+    /// already below @p tolerance).
+    bool predict_fluidity(double tolerance);
     SolveReport solve_nonlocal_newton();
     SolveReport newton_iterations(double tolerance, unsigned int max_iterations);
     SolveReport solve_picard();
@@ -173,6 +183,9 @@ namespace granulo::fem
     /// Mean inertial number of the straight initial profile.
     double                       initial_inertial_number = 1e-3;
     mutable bool                 hit_jop_cap    = false;
+    /// Sparse LU factorisations so far (Newton steps, Picard half steps,
+    /// predictor solves): the cost measure of the nonlinear methods.
+    unsigned int                 linear_solves  = 0;
   };
 } // namespace granulo::fem
 
