@@ -31,7 +31,7 @@ for degree in 1 2 3 4; do
 done
 
 echo
-printf "%-8s %-8s %-10s %-10s %-12s\n" case method iterations solve_s final_residual
+printf "%-8s %-8s %-10s %-13s %-10s %-12s\n" case method iterations linear_solves solve_s final_residual
 for case in default creep; do
   speed=1
   [ $case = creep ] && speed=1e-5
@@ -41,8 +41,8 @@ for case in default creep; do
       --set "Boundary conditions/Inner wall angular velocity=$speed" \
       --set "Nonlinear solver/Maximum iterations=20000" \
       --set "Nonlinear solver/Verbose=false" --set "Output/Directory=$out" > /dev/null
-    printf "%-8s %-8s %-10s %-10.4f %-12s\n" "$case" "$method" "$(field "$out" newton_iterations)" \
-      "$(field "$out" wall_time_s)" \
+    printf "%-8s %-8s %-10s %-13s %-10.4f %-12s\n" "$case" "$method" "$(field "$out" newton_iterations)" \
+      "$(field "$out" linear_solves)" "$(field "$out" wall_time_s)" \
       "$(/usr/bin/python3 -c "import json; print('%.2e' % json.load(open('$out/summary.json'))['residual_history'][-1])")"
   done
 done
