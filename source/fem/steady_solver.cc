@@ -674,7 +674,8 @@ namespace granulo::fem
   }
 
   template <int dim>
-  bool SteadySolver<dim>::predict_fluidity(const double tolerance)
+  bool SteadySolver<dim>::predict_fluidity(const double tolerance,
+                                           double      &start_norm)
   {
     // When A or the wall speeds change, ln g in the creeping tail has to
     // move by decades, and Newton moves it by O(1) per iteration there: the
@@ -686,7 +687,7 @@ namespace granulo::fem
     // the linearisation would make g negative).
     const Vector<double> start = solution;
     assemble(true);
-    const double start_norm = scaled_residual_norm(residual, solution);
+    start_norm = scaled_residual_norm(residual, solution);
     if (start_norm < tolerance)
       return true;
     double norm;
@@ -808,7 +809,7 @@ namespace granulo::fem
     unsigned int   smoother_starts = 0;
     double         t = 0., dt = 0.25;
     Vector<double> last_converged;
-    bool           first         = true;
+    bool           first = true;
     while (true)
       {
         const double t_next = first ? 0. : std::min(1., t + dt);
@@ -828,11 +829,15 @@ namespace granulo::fem
         // and speeds (predict_fluidity), and kept if it lowers the
         // residual. A step mainly in A whose prediction does not is taken
         // as too long and shortened at once: running Newton from there
-        // costs a stage's worth of iterations to fail. (Steps mainly in
-        // speed have the scaling predictor of move_to, good on its own.)
+        // costs a stage's worth of iterations to fail (unless the step is
+        // short already: residual within 100x the stage tolerance). Steps
+        // mainly in speed have the scaling predictor of move_to, good on
+        // its own.
         const double tolerance = final ? params.solver.tolerance : 1e-6;
-        const bool   skip_stage =
-          !first && !predict_fluidity(tolerance) && amplitude_step;
+        double     unpredicted_norm = 0;
+        const bool skip_stage =
+          !first && !predict_fluidity(tolerance, unpredicted_norm) &&
+          amplitude_step && unpredicted_norm > 100 * tolerance;
         SolveReport stage;
         if (skip_stage)
           stage.failure_reason = "the fluidity predictor raised the residual";

@@ -152,8 +152,9 @@ namespace granulo::fem
     /// fluidity equation with mu frozen (linear in g), then omega again.
     /// Kept only if it lowers the scaled residual; returns false, leaving
     /// the solution unchanged, if not (true at once if the residual is
-    /// already below @p tolerance).
-    bool predict_fluidity(double tolerance);
+    /// already below @p tolerance). @p start_norm: the scaled residual
+    /// before the prediction.
+    bool predict_fluidity(double tolerance, double &start_norm);
     SolveReport solve_nonlocal_newton();
     SolveReport newton_iterations(double tolerance, unsigned int max_iterations);
     SolveReport solve_picard();
