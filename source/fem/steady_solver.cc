@@ -807,7 +807,9 @@ namespace granulo::fem
 
     SolveReport    total;
     unsigned int   smoother_starts = 0;
-    double         t = 0., dt = 0.25;
+    // The first step tries the whole path at once (from the converged
+    // start, with the predictors this is often enough).
+    double         t = 0., dt = 1.;
     Vector<double> last_converged;
     bool           first = true;
     while (true)
@@ -842,8 +844,12 @@ namespace granulo::fem
         if (skip_stage)
           stage.failure_reason = "the fluidity predictor raised the residual";
         else
-          stage = newton_iterations(tolerance,
-                                    final ? params.solver.max_iterations : 30);
+          // A long final step gets a stage's budget only: failing fast and
+          // shortening it is cheaper than a full budget spent far from the
+          // solution.
+          stage = newton_iterations(tolerance, final && t_next - t <= 0.3 ?
+                                                 params.solver.max_iterations :
+                                                 30);
         append_stage(total, stage);
         if (stage.converged)
           {
