@@ -218,22 +218,22 @@ INSTANTIATE_TEST_SUITE_P(
   HardCases,
   NonlocalCouette,
   ::testing::Values(
-    ReferenceCase{"default", {}, 1e-6, 1e-7, 40},
-    ReferenceCase{"default-jop", {"Rheology/Local law=jop"}, 1.5e-6, 1e-7, 45},
+    ReferenceCase{"default", {}, 1e-6, 1e-7, 30},
+    ReferenceCase{"default-jop", {"Rheology/Local law=jop"}, 1.5e-6, 1e-7, 40},
     ReferenceCase{"creep",
                   {"Boundary conditions/Inner wall angular velocity=1e-5"},
-                  1e-6, 1e-7, 70},
+                  1e-6, 1e-7, 55},
     ReferenceCase{"fast-jop",
                   {"Rheology/Local law=jop",
                    "Boundary conditions/Inner wall angular velocity=400"},
-                  3e-5, 3e-6, 160},
+                  3e-5, 3e-6, 190},
     ReferenceCase{"wide-gap", {"Geometry/Outer radius=0.46"}, 3e-6, 1e-7, 90},
-    ReferenceCase{"A-0.05", {"Rheology/Nonlocal amplitude=0.05"}, 2e-5, 1e-6, 130},
+    ReferenceCase{"A-0.05", {"Rheology/Nonlocal amplitude=0.05"}, 2e-5, 1e-6, 125},
     ReferenceCase{"A-5", {"Rheology/Nonlocal amplitude=5"}, 1e-6, 1e-7, 25},
     ReferenceCase{"outer-rotating",
                   {"Boundary conditions/Inner wall angular velocity=0",
                    "Boundary conditions/Outer wall angular velocity=1"},
-                  1e-6, 1e-7, 40}),
+                  1e-6, 1e-7, 30}),
   [](const auto &info) {
     std::string n = info.param.name;
     for (auto &ch : n)
