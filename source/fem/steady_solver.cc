@@ -783,8 +783,10 @@ namespace granulo::fem
     if (A_start == A_target && std::abs(std::log(speed_start)) < 1e-12)
       return solve_newton();
 
-    auto move_to = [&](const double t_new, const double t_old) {
+    auto set_amplitude = [&](const double t_new) {
       params.rheology.A = A_start * std::pow(A_target / A_start, t_new);
+    };
+    auto scale_speeds = [&](const double t_new, const double t_old) {
       const double ratio =
         std::pow(speed_start, 1. - t_new) / std::pow(speed_start, 1. - t_old);
       velocity_factor = std::pow(speed_start, 1. - t_new);
@@ -818,28 +820,31 @@ namespace granulo::fem
         last_converged      = solution;
         const double A_before     = params.rheology.A;
         const double speed_before = velocity_factor;
-        move_to(t_next, t);
-        const bool amplitude_step =
-          std::abs(std::log(params.rheology.A / A_before)) >
-          std::abs(std::log(velocity_factor / speed_before));
-        const bool final = t_next >= 1.;
-        if (params.solver.verbose)
-          std::cout << "  continuation: A = " << std::defaultfloat
-                    << std::setprecision(4) << params.rheology.A
-                    << ", wall speeds x " << velocity_factor << std::endl;
-        // From a converged stage, the fluidity is predicted at the new A
-        // and speeds (predict_fluidity), and kept if it lowers the
+        const bool   final        = t_next >= 1.;
+        const double tolerance = final ? params.solver.tolerance : 1e-6;
+        // The step in A first, at the old speeds, with the fluidity
+        // predicted for it (predict_fluidity: mu frozen, which is right at
+        // the speeds mu was computed for); then the speeds, with the
+        // scaling predictor. The prediction is kept if it lowers the
         // residual. A step mainly in A whose prediction does not is taken
         // as too long and shortened at once: running Newton from there
         // costs a stage's worth of iterations to fail (unless the step is
-        // short already: residual within 100x the stage tolerance). Steps
-        // mainly in speed have the scaling predictor of move_to, good on
-        // its own.
-        const double tolerance = final ? params.solver.tolerance : 1e-6;
+        // short already: residual within 100x the stage tolerance).
+        set_amplitude(t_next);
+        if (params.solver.verbose)
+          std::cout << "  continuation: A = " << std::defaultfloat
+                    << std::setprecision(4) << params.rheology.A
+                    << ", wall speeds x "
+                    << std::pow(speed_start, 1. - t_next) << std::endl;
         double     unpredicted_norm = 0;
-        const bool skip_stage =
-          !first && !predict_fluidity(tolerance, unpredicted_norm) &&
-          amplitude_step && unpredicted_norm > 100 * tolerance;
+        const bool prediction_rejected =
+          !first && !predict_fluidity(tolerance, unpredicted_norm);
+        scale_speeds(t_next, t);
+        const bool amplitude_step =
+          std::abs(std::log(params.rheology.A / A_before)) >
+          std::abs(std::log(velocity_factor / speed_before));
+        const bool skip_stage = prediction_rejected && amplitude_step &&
+                                unpredicted_norm > 100 * tolerance;
         SolveReport stage;
         if (skip_stage)
           stage.failure_reason = "the fluidity predictor raised the residual";
@@ -877,8 +882,9 @@ namespace granulo::fem
           }
         // Back to the last converged point, with a shorter step.
         solution = last_converged;
-        move_to(t, t_next);
-        // move_to rescaled last_converged once more: undo by restoring.
+        set_amplitude(t);
+        scale_speeds(t, t_next);
+        // scale_speeds rescaled last_converged once more: undo by restoring.
         solution = last_converged;
         dt *= 0.5;
         if (first || dt < 1e-3 ||
