@@ -277,3 +277,28 @@ TEST(Solutions, TwoDimensionalAnnulusWithFreeEndsReducesToTheRadialProblem)
         EXPECT_NEAR(v2.g / v1.g, 1., 1e-7) << r << ", " << z;
       }
 }
+
+// The Picard baseline reaches the same discrete solution as Newton (both
+// to the default tolerance 1e-12), converging linearly.
+TEST(Solutions, PicardReachesTheNewtonSolution)
+{
+  auto newton_parameters = read_prm("prm/couette-1d-nonlocal.prm");
+  auto picard_parameters = read_prm(
+    "prm/couette-1d-nonlocal.prm",
+    {"Nonlinear solver/Method=picard", "Nonlinear solver/Maximum iterations=500"});
+  SteadySolver<1> newton(newton_parameters), picard(picard_parameters);
+  newton.setup();
+  picard.setup();
+  ASSERT_TRUE(newton.solve().converged);
+  const SolveReport report = picard.solve();
+  ASSERT_TRUE(report.converged);
+  EXPECT_GT(report.iterations, 30u); // linear, not quadratic, convergence
+  const auto a = newton.profile(), b = picard.profile();
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t i = 0; i < a.size(); ++i)
+    {
+      if (std::abs(a[i].velocity) > 1e-10 * 0.06)
+        EXPECT_NEAR(b[i].velocity / a[i].velocity, 1., 1e-8)
+          << "r = " << a[i].coordinate;
+    }
+}
