@@ -298,7 +298,9 @@ TEST(Solutions, PicardReachesTheNewtonSolution)
   for (std::size_t i = 0; i < a.size(); ++i)
     {
       if (std::abs(a[i].velocity) > 1e-10 * 0.06)
-        EXPECT_NEAR(b[i].velocity / a[i].velocity, 1., 1e-8)
-          << "r = " << a[i].coordinate;
+        {
+          EXPECT_NEAR(b[i].velocity / a[i].velocity, 1., 1e-8)
+            << "r = " << a[i].coordinate;
+        }
     }
 }
