@@ -18,5 +18,10 @@ target_link_libraries(granulo_dem granulo_core nlohmann_json::nlohmann_json Open
 
 # The time loop: full optimisation, and sqrt without the errno branch (it
 # changes nothing for the non-negative arguments it gets).
+# -fno-trapping-math lets the branch-free contact law (computed, then
+# selected) be if-converted into SIMD lanes: it only allows speculating
+# floating-point operations and changes no value. -ffp-contract=off keeps
+# every multiply and add separately rounded whatever the target, so that
+# results do not depend on the instruction set (FMA or not).
 set_source_files_properties(simulation.cc neighbor_list.cc
-  PROPERTIES COMPILE_OPTIONS "-O3;-fno-math-errno")
+  PROPERTIES COMPILE_OPTIONS "-O3;-fno-math-errno;-fno-trapping-math;-ffp-contract=off")

@@ -80,6 +80,8 @@ namespace granulo::dem
     if (m != magic)
       throw core::InputError("not a granulo DEM checkpoint");
     visit_state(in, *this, [](std::istream &i, auto &v) { get(i, v); });
+    if (!neighbors.first.empty())
+      build_incoming(neighbors, particles.size());
     // The forces are part of the state (the next half kick uses them); the
     // per-pair buffers are rewritten by the next force pass.
   }

@@ -370,23 +370,36 @@ namespace granulo::dem
           }
       }
 
-    list.incoming_first.assign(n + 1, 0);
-    for (std::size_t p = 0; p < n_pairs; ++p)
-      ++list.incoming_first[list.partner[p] + 1];
-    for (std::size_t i = 0; i < n; ++i)
-      list.incoming_first[i + 1] += list.incoming_first[i];
-    list.incoming_pair.resize(n_pairs);
-    {
-      std::vector<std::uint32_t> fill(list.incoming_first.begin(), list.incoming_first.end() - 1);
-      for (std::size_t p = 0; p < n_pairs; ++p)
-        list.incoming_pair[fill[list.partner[p]]++] = static_cast<std::uint32_t>(p);
-    }
+    build_incoming(list, n);
 
     list.reference_position     = particles.position;
     list.reference_shear_offset = box.shear_offset;
     list.reference_height       = box.length.y;
     list.range                  = 2 * r_max;
     ++list.n_builds;
+  }
+
+  void build_incoming(NeighborList &list, std::size_t n)
+  {
+    const std::size_t n_pairs = list.partner.size();
+    list.owner.resize(n_pairs);
+    for (std::size_t i = 0; i < n; ++i)
+      std::fill(list.owner.begin() + list.first[i], list.owner.begin() + list.first[i + 1],
+                static_cast<std::uint32_t>(i));
+    list.incoming_first.assign(n + 1, 0);
+    for (std::size_t p = 0; p < n_pairs; ++p)
+      ++list.incoming_first[list.partner[p] + 1];
+    for (std::size_t i = 0; i < n; ++i)
+      list.incoming_first[i + 1] += list.incoming_first[i];
+    list.incoming_pair.resize(n_pairs);
+    list.incoming_slot.resize(n_pairs);
+    std::vector<std::uint32_t> fill(list.incoming_first.begin(), list.incoming_first.end() - 1);
+    for (std::size_t p = 0; p < n_pairs; ++p)
+      {
+        const std::uint32_t k = fill[list.partner[p]]++;
+        list.incoming_pair[k] = static_cast<std::uint32_t>(p);
+        list.incoming_slot[p] = k;
+      }
   }
 
   bool neighbor_list_is_stale(const NeighborList &list, const Box &box,

@@ -182,7 +182,7 @@ namespace granulo::dem
         {
           if (!sim.in_contact(q))
             continue;
-          add_contact(i, nl.partner[q], sim.pair_forces[q].force_on_i,
+          add_contact(i, nl.partner[q], sim.pair_force_on_i(q),
                       pair_separation(p, nl, images, i, q));
         }
     return bins;

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <omp.h>
 
 namespace granulo::dem
 {
@@ -202,13 +203,14 @@ namespace granulo::dem
     own_force.resize(n);
     own_torque.resize(n);
     servo_term.resize(n);
-    if (pair_forces.size() != neighbors.n_pairs() || touching.size() != neighbors.n_pairs() ||
+    if (incoming_forces.size() != neighbors.n_pairs() || touching.size() != neighbors.n_pairs() ||
         neighbors.n_builds != touching_build)
       {
         // New list (or restart): treat every pair as touching once, so the
         // first pass clears the springs of the pairs that do not touch.
-        pair_forces.resize(neighbors.n_pairs());
+        incoming_forces.resize(neighbors.n_pairs());
         touching.assign(neighbors.n_pairs(), 1);
+        incoming_touching.assign(neighbors.n_pairs(), 1);
         touching_build = neighbors.n_builds;
       }
     if (contact.model == ContactModel::thesis)
@@ -229,6 +231,16 @@ namespace granulo::dem
       }
   }
 
+  void Simulation::ContactScratch::reserve(std::size_t n)
+  {
+    if (n <= capacity)
+      return;
+    capacity = n + n / 2;
+    pair.resize(capacity);
+    broken.resize(capacity);
+    data.resize(n_fields * capacity);
+  }
+
   template <class Law, bool with_virial>
   void Simulation::compute_pair_forces(const Law &law)
   {
@@ -237,59 +249,136 @@ namespace granulo::dem
     const auto       &p     = particles;
     const auto       &nl    = neighbors;
     const std::size_t n     = p.size();
-    const Vec3       *pos   = p.position.data();
     const PositionRadius *pk = packed.data();
     const Vec3       *vel   = p.velocity.data();
     const Vec3       *omg   = p.omega.data();
     const double     *rad   = p.radius.data();
     const double     *inv_m = p.inv_mass.data();
+    const std::uint32_t *first   = nl.first.data();
+    const std::uint32_t *partner = nl.partner.data();
+    const std::uint8_t  *image   = nl.image.data();
+    const std::uint32_t *owner   = nl.owner.data();
     Vec3             *hist  = neighbors.history.data();
-    PairForce        *pf    = pair_forces.data();
+    PairForce        *pf    = incoming_forces.data();
     std::uint8_t     *touch = touching.data();
+    std::uint8_t     *in_touch = incoming_touching.data();
+    const std::uint32_t *slot = nl.incoming_slot.data();
+    Vec3             *own_f = own_force.data();
+    Vec3             *own_t = own_torque.data();
+    double           *w_yy  = servo_term.data();
 
-#pragma omp parallel for schedule(static)
-    for (std::size_t i = 0; i < n; ++i)
-      {
-        const Vec3   xi = pos[i], vi = vel[i], wi = omg[i];
-        const double ri = rad[i], inv_mi = inv_m[i];
-        Vec3         fi, ti;
-        double       w_yy = 0;
-        for (std::uint32_t q = nl.first[i]; q < nl.first[i + 1]; ++q)
-          {
-            const std::uint32_t   j     = nl.partner[q];
-            const ImageShift     &shift = table[nl.image[q]];
-            const PositionRadius &xj    = pk[j];
-            const Vec3 d{xi.x - xj.x - shift.position.x, xi.y - xj.y - shift.position.y,
-                         xi.z - xj.z - shift.position.z};
-            const double rsq = norm_square(d);
-            const double rs  = ri + xj.r;
-            if (rsq >= rs * rs)
-              {
-                if (touch[q])
-                  {
-                    hist[q]  = Vec3();
-                    touch[q] = 0;
-                  }
-                continue;
-              }
-            touch[q] = 1;
-            const Vec3   vr    = vi - vel[j] - shift.velocity;
-            const double m_eff = 1.0 / (inv_mi + inv_m[j]);
-            Vec3         f, tor;
-            contact_force(law, d, rsq, ri, rad[j], vr, wi, omg[j], m_eff, dt,
-                          hist[q], f, tor);
-            fi += f;
-            ti -= ri * tor;
-            pf[q].force_on_i  = f;
-            pf[q].torque_on_j = rad[j] * tor;
-            if constexpr (with_virial)
-              w_yy += f.y * d.y;
-          }
-        own_force[i]  = fi;
-        own_torque[i] = ti;
-        if constexpr (with_virial)
-          servo_term[i] = w_yy;
-      }
+    // Particles in chunks: (1) select the touching pairs of the chunk
+    // (branch free), (2) gather their inputs into lanes, (3) evaluate the
+    // contacts in SIMD lanes, (4) write the results back in pair order.
+    constexpr std::size_t chunk = 64;
+    const std::size_t     n_chunks = (n + chunk - 1) / chunk;
+    contact_scratch.resize(static_cast<std::size_t>(omp_get_max_threads()));
+#pragma omp parallel
+    {
+      ContactScratch &cs = contact_scratch[static_cast<std::size_t>(omp_get_thread_num())];
+#pragma omp for schedule(static)
+      for (std::size_t c = 0; c < n_chunks; ++c)
+        {
+          const std::size_t i_begin = c * chunk, i_end = std::min(n, i_begin + chunk);
+          cs.reserve(first[i_end] - first[i_begin]);
+          std::uint32_t *cq = cs.pair.data();
+          std::uint32_t *cb = cs.broken.data();
+          double *const  lane = cs.data.data();
+          const std::size_t cap = cs.capacity;
+          double *dx = lane, *dy = dx + cap, *dz = dy + cap, *rsq_ = dz + cap;
+          double *ri_ = rsq_ + cap, *rj_ = ri_ + cap, *me_ = rj_ + cap;
+          double *vx = me_ + cap, *vy = vx + cap, *vz = vy + cap;
+          double *wix = vz + cap, *wiy = wix + cap, *wiz = wiy + cap;
+          double *wjx = wiz + cap, *wjy = wjx + cap, *wjz = wjy + cap;
+          double *hx = wjz + cap, *hy = hx + cap, *hz = hy + cap;
+          double *fx = hz + cap, *fy = fx + cap, *fz = fy + cap;
+          double *tx = fz + cap, *ty = tx + cap, *tz = ty + cap;
+
+          // (1) Select, branch free over the flat pair range: a contact
+          // enters the lanes, a pair that stopped touching enters the list
+          // of springs to clear.
+          const std::uint32_t q_begin = first[i_begin], q_end = first[i_end];
+          std::size_t m = 0, n_broken = 0;
+          for (std::uint32_t q = q_begin; q < q_end; ++q)
+            {
+              const PositionRadius &xi    = pk[owner[q]];
+              const PositionRadius &xj    = pk[partner[q]];
+              const Vec3           &shift = table[image[q]].position;
+              const double ddx = xi.x - xj.x - shift.x;
+              const double ddy = xi.y - xj.y - shift.y;
+              const double ddz = xi.z - xj.z - shift.z;
+              const double rsq = ddx * ddx + ddy * ddy + ddz * ddz;
+              const double rs  = xi.r + xj.r;
+              const std::uint8_t t = rsq < rs * rs;
+              cb[n_broken] = q;
+              n_broken += touch[q] & (t ^ 1);
+              touch[q] = t;
+              cq[m]    = q;
+              m += t;
+            }
+          for (std::size_t k = 0; k < n_broken; ++k)
+            {
+              hist[cb[k]]           = Vec3();
+              in_touch[slot[cb[k]]] = 0;
+            }
+          for (std::size_t i = i_begin; i < i_end; ++i)
+            {
+              own_f[i] = Vec3();
+              own_t[i] = Vec3();
+              if constexpr (with_virial)
+                w_yy[i] = 0;
+            }
+
+          // (2) Gather.
+          for (std::size_t k = 0; k < m; ++k)
+            {
+              const std::uint32_t q = cq[k], i = owner[q], j = partner[q];
+              const ImageShift   &shift = table[image[q]];
+              const PositionRadius &xi = pk[i], &xj = pk[j];
+              dx[k]   = xi.x - xj.x - shift.position.x;
+              dy[k]   = xi.y - xj.y - shift.position.y;
+              dz[k]   = xi.z - xj.z - shift.position.z;
+              rsq_[k] = dx[k] * dx[k] + dy[k] * dy[k] + dz[k] * dz[k];
+              const Vec3 vr = vel[i] - vel[j] - shift.velocity;
+              ri_[k] = rad[i];
+              rj_[k] = rad[j];
+              me_[k] = 1.0 / (inv_m[i] + inv_m[j]);
+              vx[k] = vr.x, vy[k] = vr.y, vz[k] = vr.z;
+              wix[k] = omg[i].x, wiy[k] = omg[i].y, wiz[k] = omg[i].z;
+              wjx[k] = omg[j].x, wjy[k] = omg[j].y, wjz[k] = omg[j].z;
+              hx[k] = hist[q].x, hy[k] = hist[q].y, hz[k] = hist[q].z;
+            }
+
+          // (3) Evaluate.
+#pragma omp simd
+          for (std::size_t k = 0; k < m; ++k)
+            {
+              Vec3 shear{hx[k], hy[k], hz[k]}, f, tor;
+              contact_force(law, Vec3{dx[k], dy[k], dz[k]}, rsq_[k], ri_[k], rj_[k],
+                            Vec3{vx[k], vy[k], vz[k]}, Vec3{wix[k], wiy[k], wiz[k]},
+                            Vec3{wjx[k], wjy[k], wjz[k]}, me_[k], dt, shear, f, tor);
+              hx[k] = shear.x, hy[k] = shear.y, hz[k] = shear.z;
+              fx[k] = f.x, fy[k] = f.y, fz[k] = f.z;
+              tx[k] = tor.x, ty[k] = tor.y, tz[k] = tor.z;
+            }
+
+          // (4) Write back in pair order.
+          for (std::size_t k = 0; k < m; ++k)
+            {
+              const std::uint32_t q = cq[k], i = owner[q];
+              const std::uint32_t s = slot[q];
+              const Vec3 f{fx[k], fy[k], fz[k]}, tor{tx[k], ty[k], tz[k]};
+              hist[q] = Vec3{hx[k], hy[k], hz[k]};
+              own_f[i] += f;
+              own_t[i] -= ri_[k] * tor;
+              pf[s].force_on_i  = f;
+              pf[s].torque_on_j = rj_[k] * tor;
+              in_touch[s]       = 1;
+              if constexpr (with_virial)
+                w_yy[i] += f.y * dy[k];
+            }
+        }
+    }
   }
 
   void Simulation::finish_step()
@@ -305,11 +394,10 @@ namespace granulo::dem
         Vec3 f = own_force[i], t = own_torque[i];
         for (std::uint32_t k = nl.incoming_first[i]; k < nl.incoming_first[i + 1]; ++k)
           {
-            const std::uint32_t q = nl.incoming_pair[k];
-            if (!touching[q])
+            if (!incoming_touching[k])
               continue;
-            f -= pair_forces[q].force_on_i;
-            t -= pair_forces[q].torque_on_j;
+            f -= incoming_forces[k].force_on_i;
+            t -= incoming_forces[k].torque_on_j;
           }
         if (p.wall_group[i] == free_particle)
           {

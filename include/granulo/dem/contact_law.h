@@ -100,11 +100,23 @@ namespace granulo::dem
     double gamma_n, gamma_t;
   };
 
+  /// Per-component select, written so that it if-converts into a blend in
+  /// vectorised loops.
+  [[gnu::always_inline]] inline Vec3 select(bool c, const Vec3 &a, const Vec3 &b)
+  {
+    return {c ? a.x : b.x, c ? a.y : b.y, c ? a.z : b.z};
+  }
+
   /// Force of one contact. @p d = x_i - x_j (partner image included),
   /// @p rsq = |d|^2 < (r_i + r_j)^2, @p vr = v_i - v_j, @p shear the
   /// tangential spring (history) of the pair, updated in place. Returns the
   /// force on i in @p f and the torque term @p tor: torque_i -= r_i tor,
   /// torque_j -= r_j tor, force_j -= f.
+  ///
+  /// Branch free (the conditional parts are computed and selected), so
+  /// that the force kernel can evaluate contacts in SIMD lanes
+  /// (`#pragma omp simd`); every selected value is the same IEEE operation
+  /// sequence as the branchy form, so results do not depend on the lane.
   template <class Law>
   [[gnu::always_inline]] inline void contact_force(const Law &law, const Vec3 &d, double rsq,
                             double ri, double rj, const Vec3 &vr,
@@ -126,21 +138,17 @@ namespace granulo::dem
     // Normal force divided by r: spring on the overlap, dashpot on vn.
     double ccel = law.kn * (ri + rj - r) * rinv - gn * vnnr * rsqinv;
     if constexpr (!Law::allows_tension)
-      if (ccel < 0)
-        ccel = 0;
+      ccel = ccel < 0 ? 0.0 : ccel;
 
     if constexpr (Law::rotates_history)
       {
         // Rigid rotation of the spring into the current tangent plane (it
         // keeps its length), then the increment of this step.
-        const double old_sq = norm_square(shear);
-        if (old_sq > 0)
-          {
-            shear -= d * (dot(shear, d) * rsqinv);
-            const double new_sq = norm_square(shear);
-            if (new_sq > 0)
-              shear *= std::sqrt(old_sq / new_sq);
-          }
+        const double old_sq    = norm_square(shear);
+        const Vec3   projected = shear - d * (dot(shear, d) * rsqinv);
+        const double new_sq    = norm_square(projected);
+        const Vec3   rescaled  = projected * std::sqrt(old_sq / new_sq);
+        shear = select(old_sq > 0, select(new_sq > 0, rescaled, projected), shear);
         shear += vtr * dt;
       }
     else
@@ -150,26 +158,22 @@ namespace granulo::dem
         shear -= d * (dot(shear, d) * rsqinv);
       }
 
-    Vec3         fs   = -(law.kt * shear + gt * vtr);
+    const Vec3   fs   = -(law.kt * shear + gt * vtr);
     const double fs2  = norm_square(fs);
     const double fmax = law.mu * std::abs(ccel * r);
-    if (fs2 > fmax * fmax)
-      {
-        // Coulomb: the spring is shortened so that spring plus dashpot
-        // equal the sliding force.
-        if (norm_square(shear) != 0 && law.kt > 0)
-          {
-            const double ratio = fmax / std::sqrt(fs2);
-            const Vec3   damp  = vtr * (gt / law.kt);
-            shear              = ratio * (shear + damp) - damp;
-            fs *= ratio;
-          }
-        else
-          fs = Vec3();
-      }
+    // Coulomb: the spring is shortened so that spring plus dashpot equal
+    // the sliding force (without a spring, the tangential force vanishes).
+    const bool   sliding = fs2 > fmax * fmax;
+    const bool   spring  = (norm_square(shear) != 0) & (law.kt > 0);
+    const double ratio   = fmax / std::sqrt(fs2);
+    const Vec3   damp    = vtr * (gt / law.kt);
+    const Vec3   capped  = ratio * (shear + damp) - damp;
+    shear = select(sliding & spring, capped, shear);
+    const Vec3 fs_capped = select(spring, fs * ratio, Vec3());
+    const Vec3 fs_final  = select(sliding, fs_capped, fs);
 
-    f   = d * ccel + fs;
-    tor = rinv * cross(d, fs);
+    f   = d * ccel + fs_final;
+    tor = rinv * cross(d, fs_final);
   }
 } // namespace granulo::dem
 

@@ -14,10 +14,12 @@ namespace granulo::dem
   /// moved more than half the skin. Each pair carries its tangential spring
   /// (contact history) and the periodic image of its partner.
   ///
-  /// The force kernel writes each pair force once into a per-pair buffer;
-  /// particle i sums its own pairs (contiguous) and then its incoming pairs
-  /// in pair order. The sum order is therefore fixed by the list and never
-  /// by thread scheduling: results are bit-identical for any thread count.
+  /// The force kernel writes each pair force once into a buffer ordered by
+  /// the partner's incoming slots (incoming_slot); particle i sums its own
+  /// pairs (contiguous) and then its incoming pairs in pair order, which is
+  /// a contiguous, streaming range of that buffer. The sum order is
+  /// therefore fixed by the list and never by thread scheduling: results
+  /// are bit-identical for any thread count.
   struct NeighborList
   {
     /// Pairs of particle i are [first[i], first[i+1]).
@@ -27,6 +29,10 @@ namespace granulo::dem
     std::vector<Vec3>          history;
     /// Pairs in which the particle is the partner j, in pair order.
     std::vector<std::uint32_t> incoming_first, incoming_pair;
+    /// Inverse of incoming_pair: incoming_pair[incoming_slot[q]] == q.
+    std::vector<std::uint32_t> incoming_slot;
+    /// Particle i of each pair (first[owner[q]] <= q < first[owner[q] + 1]).
+    std::vector<std::uint32_t> owner;
 
     /// State at the last build, for the displacement criterion.
     std::vector<Vec3> reference_position;
@@ -72,6 +78,10 @@ namespace granulo::dem
       }
     return d;
   }
+
+  /// Build the arrays derived from first and partner: owner,
+  /// incoming_first, incoming_pair and incoming_slot.
+  void build_incoming(NeighborList &list, std::size_t n_particles);
 
   /// True when a pair may have come within the interaction range since the
   /// last build: twice the largest non-affine displacement plus the affine

@@ -99,19 +99,26 @@ namespace granulo::dem
 
     NeighborList neighbors;
     /// Per pair of the current step: force on i and torque on j, side by
-    /// side so that the gather reads one cache line per pair.
+    /// side, stored at the pair's incoming slot of its partner j
+    /// (neighbors.incoming_slot) so that the gather streams.
     struct PairForce
     {
       Vec3 force_on_i;
       Vec3 torque_on_j;
     };
-    std::vector<PairForce> pair_forces;
-    /// Whether the pair touched in the current step. Most listed pairs are
-    /// within the skin but not touching: for them neither the history nor
-    /// pair_forces are written or read again (pair_forces is stale there).
-    std::vector<std::uint8_t> touching;
+    /// Indexed by incoming slot; stale where the pair does not touch.
+    std::vector<PairForce> incoming_forces;
+    /// Whether the pair touched in the current step, by pair and by incoming
+    /// slot. Most listed pairs are within the skin but not touching: for
+    /// them neither the history nor incoming_forces are written or read.
+    std::vector<std::uint8_t> touching, incoming_touching;
 
     bool in_contact(std::size_t pair) const { return touching[pair] != 0; }
+    /// Force on i of the pair (valid where in_contact).
+    const Vec3 &pair_force_on_i(std::size_t pair) const
+    {
+      return incoming_forces[neighbors.incoming_slot[pair]].force_on_i;
+    }
 
     /// Build the neighbour list and compute the initial forces.
     void initialize(double skin);
@@ -142,6 +149,17 @@ namespace granulo::dem
     std::vector<PositionRadius> packed;
     void pack_all();
     std::vector<double> servo_term;
+    /// Per-thread lanes of the force kernel (touching pairs of a chunk of
+    /// particles, structure of arrays; `broken`: pairs that stopped touching).
+    struct ContactScratch
+    {
+      static constexpr std::size_t n_fields = 25;
+      std::size_t                capacity = 0;
+      std::vector<std::uint32_t> pair, broken;
+      std::vector<double>        data;
+      void reserve(std::size_t n);
+    };
+    std::vector<ContactScratch> contact_scratch;
     /// initialize() computes forces without a velocity half-kick.
     bool finish_step_forces_only = false;
     /// neighbors.n_builds when `touching` was last reset.
