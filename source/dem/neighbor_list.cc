@@ -400,6 +400,26 @@ namespace granulo::dem
         list.incoming_pair[k] = static_cast<std::uint32_t>(p);
         list.incoming_slot[p] = k;
       }
+
+    // Blocks of about block_pairs pairs (at least one particle each).
+    list.block_first.assign(1, 0);
+    for (std::size_t i = 0; i < n; ++i)
+      if (list.first[i + 1] - list.first[list.block_first.back()] >= NeighborList::block_pairs)
+        list.block_first.push_back(static_cast<std::uint32_t>(i + 1));
+    if (list.block_first.back() != n)
+      list.block_first.push_back(static_cast<std::uint32_t>(n));
+    // Incoming pairs are in pair order, so those from earlier blocks (owner
+    // before the block of j) come first.
+    list.incoming_cross_end.resize(n);
+    for (std::size_t b = 0; b + 1 < list.block_first.size(); ++b)
+      for (std::uint32_t j = list.block_first[b]; j < list.block_first[b + 1]; ++j)
+        {
+          std::uint32_t k = list.incoming_first[j];
+          while (k < list.incoming_first[j + 1] &&
+                 list.owner[list.incoming_pair[k]] < list.block_first[b])
+            ++k;
+          list.incoming_cross_end[j] = k;
+        }
   }
 
   bool neighbor_list_is_stale(const NeighborList &list, const Box &box,

@@ -308,8 +308,16 @@ namespace granulo::dem
     if (prm.snapshot_interval > 0 && !prm.restart)
       snapshot();
 
+    // Steps whose contact forces are measured (contact stress of the time
+    // series and of the profile samples): only their force pass stores
+    // every pair force.
+    auto measured = [&](std::int64_t k) {
+      return (prm.time_series_interval > 0 && k % prm.time_series_interval == 0) ||
+             (k >= first && (k - first) % interval == 0 && n_samples > 0);
+    };
     while (sim.step < n_steps)
       {
+        sim.record_pair_forces = measured(sim.step + 1);
         sim.advance();
         update_scene_controls(s);
         const std::int64_t k = sim.step;

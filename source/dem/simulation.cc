@@ -200,8 +200,6 @@ namespace granulo::dem
   void Simulation::compute_forces()
   {
     const std::size_t n = particles.size();
-    own_force.resize(n);
-    own_torque.resize(n);
     servo_term.resize(n);
     if (incoming_forces.size() != neighbors.n_pairs() || touching.size() != neighbors.n_pairs() ||
         neighbors.n_builds != touching_build)
@@ -248,7 +246,6 @@ namespace granulo::dem
     const double      dt    = time_step;
     const auto       &p     = particles;
     const auto       &nl    = neighbors;
-    const std::size_t n     = p.size();
     const PositionRadius *pk = packed.data();
     const Vec3       *vel   = p.velocity.data();
     const Vec3       *omg   = p.omega.data();
@@ -263,23 +260,35 @@ namespace granulo::dem
     std::uint8_t     *touch = touching.data();
     std::uint8_t     *in_touch = incoming_touching.data();
     const std::uint32_t *slot = nl.incoming_slot.data();
-    Vec3             *own_f = own_force.data();
-    Vec3             *own_t = own_torque.data();
+    Vec3             *acc_f = particles.force.data();
+    Vec3             *acc_t = particles.torque.data();
+    const std::uint32_t *block_first = nl.block_first.data();
+    const bool        record = record_pair_forces;
     double           *w_yy  = servo_term.data();
 
     // Particles in chunks: (1) select the touching pairs of the chunk
     // (branch free), (2) gather their inputs into lanes, (3) evaluate the
     // contacts in SIMD lanes, (4) write the results back in pair order.
-    constexpr std::size_t chunk = 64;
-    const std::size_t     n_chunks = (n + chunk - 1) / chunk;
+    constexpr std::size_t chunk    = 64;
+    const std::size_t     n_blocks = nl.block_first.size() - 1;
     contact_scratch.resize(static_cast<std::size_t>(omp_get_max_threads()));
 #pragma omp parallel
     {
       ContactScratch &cs = contact_scratch[static_cast<std::size_t>(omp_get_thread_num())];
-#pragma omp for schedule(static)
-      for (std::size_t c = 0; c < n_chunks; ++c)
+#pragma omp for schedule(dynamic, 1)
+      for (std::size_t b = 0; b < n_blocks; ++b)
+      {
+      const std::uint32_t block_begin = block_first[b], block_end = block_first[b + 1];
+      for (std::size_t i = block_begin; i < block_end; ++i)
         {
-          const std::size_t i_begin = c * chunk, i_end = std::min(n, i_begin + chunk);
+          acc_f[i] = Vec3();
+          acc_t[i] = Vec3();
+          if constexpr (with_virial)
+            w_yy[i] = 0;
+        }
+      for (std::size_t i_begin = block_begin; i_begin < block_end; i_begin += chunk)
+        {
+          const std::size_t i_end = std::min<std::size_t>(block_end, i_begin + chunk);
           cs.reserve(first[i_end] - first[i_begin]);
           std::uint32_t *cq = cs.pair.data();
           std::uint32_t *cb = cs.broken.data();
@@ -321,13 +330,6 @@ namespace granulo::dem
               hist[cb[k]]           = Vec3();
               in_touch[slot[cb[k]]] = 0;
             }
-          for (std::size_t i = i_begin; i < i_end; ++i)
-            {
-              own_f[i] = Vec3();
-              own_t[i] = Vec3();
-              if constexpr (with_virial)
-                w_yy[i] = 0;
-            }
 
           // (2) Gather.
           for (std::size_t k = 0; k < m; ++k)
@@ -362,22 +364,33 @@ namespace granulo::dem
               tx[k] = tor.x, ty[k] = tor.y, tz[k] = tor.z;
             }
 
-          // (4) Write back in pair order.
+          // (4) Add the forces in pair order.
           for (std::size_t k = 0; k < m; ++k)
             {
-              const std::uint32_t q = cq[k], i = owner[q];
+              const std::uint32_t q = cq[k], i = owner[q], j = partner[q];
               const std::uint32_t s = slot[q];
               const Vec3 f{fx[k], fy[k], fz[k]}, tor{tx[k], ty[k], tz[k]};
+              const Vec3 tor_j = rj_[k] * tor;
               hist[q] = Vec3{hx[k], hy[k], hz[k]};
-              own_f[i] += f;
-              own_t[i] -= ri_[k] * tor;
-              pf[s].force_on_i  = f;
-              pf[s].torque_on_j = rj_[k] * tor;
-              in_touch[s]       = 1;
+              acc_f[i] += f;
+              acc_t[i] -= ri_[k] * tor;
+              if (j < block_end)
+                {
+                  acc_f[j] -= f;
+                  acc_t[j] -= tor_j;
+                  if (record)
+                    pf[s] = {f, tor_j};
+                }
+              else
+                {
+                  pf[s]       = {f, tor_j};
+                  in_touch[s] = 1;
+                }
               if constexpr (with_virial)
                 w_yy[i] += f.y * dy[k];
             }
         }
+      }
     }
   }
 
@@ -391,8 +404,8 @@ namespace granulo::dem
 #pragma omp parallel for schedule(static)
     for (std::size_t i = 0; i < n; ++i)
       {
-        Vec3 f = own_force[i], t = own_torque[i];
-        for (std::uint32_t k = nl.incoming_first[i]; k < nl.incoming_first[i + 1]; ++k)
+        Vec3 f = p.force[i], t = p.torque[i];
+        for (std::uint32_t k = nl.incoming_first[i]; k < nl.incoming_cross_end[i]; ++k)
           {
             if (!incoming_touching[k])
               continue;

@@ -14,12 +14,15 @@ namespace granulo::dem
   /// moved more than half the skin. Each pair carries its tangential spring
   /// (contact history) and the periodic image of its partner.
   ///
-  /// The force kernel writes each pair force once into a buffer ordered by
-  /// the partner's incoming slots (incoming_slot); particle i sums its own
-  /// pairs (contiguous) and then its incoming pairs in pair order, which is
-  /// a contiguous, streaming range of that buffer. The sum order is
-  /// therefore fixed by the list and never by thread scheduling: results
-  /// are bit-identical for any thread count.
+  /// Deterministic force sums: the particles are cut into blocks of
+  /// consecutive indices holding about block_pairs pairs each (a function
+  /// of the list only, never of the thread count). One thread evaluates a
+  /// block in pair order and adds each pair force directly to i and, when
+  /// j is in the same block, to j. A pair whose partner lies in a later
+  /// block writes its force into a buffer at the partner's incoming slot;
+  /// particle j adds those (its first incoming slots, in pair order) after
+  /// all blocks are done. Every sum is thus in an order fixed by the list:
+  /// results are bit-identical for any number of threads.
   struct NeighborList
   {
     /// Pairs of particle i are [first[i], first[i+1]).
@@ -33,6 +36,12 @@ namespace granulo::dem
     std::vector<std::uint32_t> incoming_slot;
     /// Particle i of each pair (first[owner[q]] <= q < first[owner[q] + 1]).
     std::vector<std::uint32_t> owner;
+    /// Blocks of particles [block_first[b], block_first[b+1]).
+    std::vector<std::uint32_t> block_first;
+    /// Incoming slots of particle j from pairs of earlier blocks:
+    /// [incoming_first[j], incoming_cross_end[j]).
+    std::vector<std::uint32_t> incoming_cross_end;
+    static constexpr std::uint32_t block_pairs = 8192;
 
     /// State at the last build, for the displacement criterion.
     std::vector<Vec3> reference_position;
@@ -80,7 +89,8 @@ namespace granulo::dem
   }
 
   /// Build the arrays derived from first and partner: owner,
-  /// incoming_first, incoming_pair and incoming_slot.
+  /// incoming_first, incoming_pair, incoming_slot, the blocks and
+  /// incoming_cross_end.
   void build_incoming(NeighborList &list, std::size_t n_particles);
 
   /// True when a pair may have come within the interaction range since the

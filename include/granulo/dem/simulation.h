@@ -100,7 +100,9 @@ namespace granulo::dem
     NeighborList neighbors;
     /// Per pair of the current step: force on i and torque on j, side by
     /// side, stored at the pair's incoming slot of its partner j
-    /// (neighbors.incoming_slot) so that the gather streams.
+    /// (neighbors.incoming_slot). Written for pairs whose partner is in a
+    /// later block (see NeighborList) and, when record_pair_forces is set,
+    /// for every contact.
     struct PairForce
     {
       Vec3 force_on_i;
@@ -112,9 +114,14 @@ namespace granulo::dem
     /// slot. Most listed pairs are within the skin but not touching: for
     /// them neither the history nor incoming_forces are written or read.
     std::vector<std::uint8_t> touching, incoming_touching;
+    /// Store every pair force of the next force pass (for contact stresses,
+    /// pair_force_on_i); otherwise only those the gather needs. The run
+    /// loop sets it for the steps it measures.
+    bool record_pair_forces = true;
 
     bool in_contact(std::size_t pair) const { return touching[pair] != 0; }
-    /// Force on i of the pair (valid where in_contact).
+    /// Force on i of the pair, valid where in_contact after a force pass
+    /// with record_pair_forces.
     const Vec3 &pair_force_on_i(std::size_t pair) const
     {
       return incoming_forces[neighbors.incoming_slot[pair]].force_on_i;
@@ -139,7 +146,6 @@ namespace granulo::dem
     void read_checkpoint(std::istream &in);
 
   private:
-    std::vector<Vec3>   own_force, own_torque;
     /// Position and radius side by side (one 32-byte load per partner in
     /// the force kernel), refreshed by the drift and after list builds.
     struct alignas(32) PositionRadius
