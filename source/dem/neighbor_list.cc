@@ -11,6 +11,16 @@ namespace granulo::dem
 {
   namespace
   {
+    /// std::nearbyint (round half to even in the default rounding mode) for
+    /// |x| < 2^51, inline instead of a libm call: adding and subtracting
+    /// 1.5 * 2^52 rounds to an integer. Needs strict IEEE evaluation (no
+    /// -ffast-math), as everywhere in this code.
+    inline int round_to_int(double x)
+    {
+      constexpr double magic = 6755399441055744.0; // 1.5 * 2^52
+      return static_cast<int>((x + magic) - magic);
+    }
+
     /// Lees–Edwards jumps happen here only, at list builds: between builds
     /// particles may leave the box by less than the skin, which keeps every
     /// stored pair image valid. Returns the x momentum carried across.
@@ -281,19 +291,19 @@ namespace granulo::dem
                     int  nx = 0, ny = 0, nz = 0;
                     if (box.periodic[1])
                       {
-                        ny = static_cast<int>(std::nearbyint(d.y / L.y));
+                        ny = round_to_int(d.y / L.y);
                         d.y -= ny * L.y;
                         if (box.lees_edwards)
                           d.x -= ny * offset;
                       }
                     if (box.periodic[0])
                       {
-                        nx = static_cast<int>(std::nearbyint(d.x / L.x));
+                        nx = round_to_int(d.x / L.x);
                         d.x -= nx * L.x;
                       }
                     if (box.periodic[2])
                       {
-                        nz = static_cast<int>(std::nearbyint(d.z / L.z));
+                        nz = round_to_int(d.z / L.z);
                         d.z -= nz * L.z;
                       }
                     const double rc = rad[i] + rad[j] + skin;
