@@ -22,6 +22,18 @@ target_link_libraries(granulo_dem granulo_core nlohmann_json::nlohmann_json Open
 # selected) be if-converted into SIMD lanes: it only allows speculating
 # floating-point operations and changes no value. -ffp-contract=off keeps
 # every multiply and add separately rounded whatever the target, so that
-# results do not depend on the instruction set (FMA or not).
+# results do not depend on the instruction set (FMA or not): with or
+# without GRANULO_DEM_NATIVE the trajectories are bit-identical.
+option(GRANULO_DEM_NATIVE
+  "Compile the DEM time loop for the build machine (-march=native: wider SIMD lanes in the contact kernel); the binary then needs a CPU like the build machine's"
+  ON)
+set(granulo_dem_hot_flags -O3 -fno-math-errno -fno-trapping-math -ffp-contract=off)
+if(GRANULO_DEM_NATIVE)
+  include(CheckCXXCompilerFlag)
+  check_cxx_compiler_flag(-march=native GRANULO_DEM_HAVE_MARCH_NATIVE)
+  if(GRANULO_DEM_HAVE_MARCH_NATIVE)
+    list(APPEND granulo_dem_hot_flags -march=native)
+  endif()
+endif()
 set_source_files_properties(simulation.cc neighbor_list.cc
-  PROPERTIES COMPILE_OPTIONS "-O3;-fno-math-errno;-fno-trapping-math;-ffp-contract=off")
+  PROPERTIES COMPILE_OPTIONS "${granulo_dem_hot_flags}")

@@ -82,6 +82,9 @@ namespace granulo::dem
     visit_state(in, *this, [](std::istream &i, auto &v) { get(i, v); });
     if (!neighbors.first.empty())
       build_incoming(neighbors, particles.size());
+    // Per-step caches: the next force pass starts afresh.
+    pack_all();
+    touching_build = ~0ull;
     // The forces are part of the state (the next half kick uses them); the
     // per-pair buffers are rewritten by the next force pass.
   }
