@@ -314,6 +314,15 @@ namespace granulo::dem
         }
     };
 
+    // Without Lees-Edwards, and with at least three cells along every
+    // periodic direction, the image of a partner follows from the wrap of
+    // its cell index (it is the nearest image of every pair within range):
+    // the stencil and its image shifts are then set per cell, not computed
+    // per candidate. Same list either way.
+    bool fixed_images = !box.lees_edwards;
+    for (int k = 0; k < 3; ++k)
+      fixed_images &= !box.periodic[k] || grid.n[k] >= 3;
+
     // One pass: each thread scans a contiguous range of particles into its
     // own buffer; the buffers are concatenated in range order, so the list
     // is the same for any number of threads.
@@ -336,15 +345,109 @@ namespace granulo::dem
       auto     &image   = list.scratch_image[t];
       partner.clear();
       image.clear();
-      for (std::size_t i = range_start[t]; i < range_start[t + 1]; ++i)
+      if (fixed_images)
         {
-          const std::size_t before = partner.size();
-          visit(i, [&](std::uint32_t j, int code) {
-            partner.push_back(j);
-            image.push_back(static_cast<std::uint8_t>(code));
-          });
-          first[i + 1] = static_cast<std::uint32_t>(partner.size() - before);
+          // The stencil of a cell, with each neighbour cell's image (from
+          // the wrap of its index), in the order visit() takes them.
+          struct StencilCell
+          {
+            std::uint32_t cell;
+            std::uint8_t  code;
+            Vec3          shift;
+          };
+          StencilCell stencil[27];
+          int         n_stencil    = 0;
+          std::size_t stencil_cell = ~std::size_t(0);
+          for (std::size_t i = range_start[t]; i < range_start[t + 1]; ++i)
+            {
+              const std::size_t own_cell = cell_of_sorted[i];
+              if (own_cell != stencil_cell)
+                {
+                  stencil_cell = own_cell;
+                  n_stencil    = 0;
+                  const int centre[3] = {static_cast<int>(own_cell % grid.n[0]),
+                                         static_cast<int>(own_cell / grid.n[0] % grid.n[1]),
+                                         static_cast<int>(own_cell / grid.n[0] / grid.n[1])};
+                  int cells[3][3], wraps[3][3], n_axis[3];
+                  for (int k = 0; k < 3; ++k)
+                    {
+                      n_axis[k] = 0;
+                      if (grid.n[k] == 1)
+                        {
+                          cells[k][0] = 0;
+                          wraps[k][0] = 0;
+                          n_axis[k]   = 1;
+                          continue;
+                        }
+                      for (int dc = -1; dc <= 1; ++dc)
+                        {
+                          int c = centre[k] + dc, w = 0;
+                          if (box.periodic[k])
+                            {
+                              if (c < 0)
+                                c += grid.n[k], w = -1;
+                              else if (c >= grid.n[k])
+                                c -= grid.n[k], w = 1;
+                            }
+                          else if (c < 0 || c >= grid.n[k])
+                            continue;
+                          cells[k][n_axis[k]]   = c;
+                          wraps[k][n_axis[k]++] = w;
+                        }
+                    }
+                  for (int a = 0; a < n_axis[1]; ++a)
+                    for (int b = 0; b < n_axis[2]; ++b)
+                      for (int c = 0; c < n_axis[0]; ++c)
+                        {
+                          const std::size_t cell = grid.index(cells[0][c], cells[1][a], cells[2][b]);
+                          if (cell < own_cell)
+                            continue;
+                          const int nx = wraps[0][c], ny = wraps[1][a], nz = wraps[2][b];
+                          stencil[n_stencil++] = {static_cast<std::uint32_t>(cell),
+                                                  static_cast<std::uint8_t>(image_code(nx, ny, nz)),
+                                                  Vec3(nx != 0 ? nx * L.x : 0.0,
+                                                       ny != 0 ? ny * L.y : 0.0,
+                                                       nz != 0 ? nz * L.z : 0.0)};
+                        }
+                }
+              const std::size_t before   = partner.size();
+              const Vec3        xi       = pos[i];
+              const double      ri       = rad[i];
+              const bool        i_frozen = group[i] != free_particle;
+              for (int e = 0; e < n_stencil; ++e)
+                {
+                  const StencilCell  &sc = stencil[e];
+                  const std::uint32_t j_begin =
+                    sc.cell == own_cell ? static_cast<std::uint32_t>(i + 1) : cell_start[sc.cell];
+                  for (std::uint32_t j = j_begin; j < cell_start[sc.cell + 1]; ++j)
+                    {
+                      if (i_frozen && group[j] != free_particle)
+                        continue;
+                      Vec3 d = xi - pos[j];
+                      d.y -= sc.shift.y;
+                      d.x -= sc.shift.x;
+                      d.z -= sc.shift.z;
+                      const double rc = ri + rad[j] + skin;
+                      if (norm_square(d) < rc * rc)
+                        {
+                          partner.push_back(j);
+                          image.push_back(sc.code);
+                        }
+                    }
+                }
+              first[i + 1] = static_cast<std::uint32_t>(partner.size() - before);
+            }
         }
+      else
+        for (std::size_t i = range_start[t]; i < range_start[t + 1]; ++i)
+          {
+            const std::size_t before = partner.size();
+            visit(i, [&](std::uint32_t j, int code) {
+              partner.push_back(j);
+              image.push_back(static_cast<std::uint8_t>(code));
+            });
+            first[i + 1] = static_cast<std::uint32_t>(partner.size() - before);
+          }
     }
     for (std::size_t i = 0; i < n; ++i)
       first[i + 1] += first[i];
