@@ -348,16 +348,20 @@ namespace granulo::dem
       if (fixed_images)
         {
           // The stencil of a cell, with each neighbour cell's image (from
-          // the wrap of its index), in the order visit() takes them.
-          struct StencilCell
+          // the wrap of its index), in the order visit() takes them;
+          // neighbouring cells of a row with the same image are one range
+          // of particles (they are sorted by cell).
+          struct StencilRange
           {
-            std::uint32_t cell;
+            std::uint32_t begin_cell, end_cell; // [begin_cell, end_cell)
             std::uint8_t  code;
             Vec3          shift;
           };
-          StencilCell stencil[27];
-          int         n_stencil    = 0;
-          std::size_t stencil_cell = ~std::size_t(0);
+          StencilRange stencil[27];
+          int          n_stencil    = 0;
+          std::size_t  stencil_cell = ~std::size_t(0);
+          std::size_t  bound        = 0;
+          std::size_t  size         = 0;
           for (std::size_t i = range_start[t]; i < range_start[t + 1]; ++i)
             {
               const std::size_t own_cell = cell_of_sorted[i];
@@ -395,6 +399,7 @@ namespace granulo::dem
                           wraps[k][n_axis[k]++] = w;
                         }
                     }
+                  bound = 0;
                   for (int a = 0; a < n_axis[1]; ++a)
                     for (int b = 0; b < n_axis[2]; ++b)
                       for (int c = 0; c < n_axis[0]; ++c)
@@ -403,40 +408,57 @@ namespace granulo::dem
                           if (cell < own_cell)
                             continue;
                           const int nx = wraps[0][c], ny = wraps[1][a], nz = wraps[2][b];
+                          const auto code = static_cast<std::uint8_t>(image_code(nx, ny, nz));
+                          bound += cell_start[cell + 1] - cell_start[cell];
+                          if (n_stencil > 0 && stencil[n_stencil - 1].end_cell == cell &&
+                              stencil[n_stencil - 1].code == code)
+                            {
+                              ++stencil[n_stencil - 1].end_cell;
+                              continue;
+                            }
                           stencil[n_stencil++] = {static_cast<std::uint32_t>(cell),
-                                                  static_cast<std::uint8_t>(image_code(nx, ny, nz)),
+                                                  static_cast<std::uint32_t>(cell + 1), code,
                                                   Vec3(nx != 0 ? nx * L.x : 0.0,
                                                        ny != 0 ? ny * L.y : 0.0,
                                                        nz != 0 ? nz * L.z : 0.0)};
                         }
                 }
-              const std::size_t before   = partner.size();
+              // Room for every candidate: the appends below are branch free.
+              if (partner.size() < size + bound)
+                {
+                  partner.resize(2 * (size + bound));
+                  image.resize(2 * (size + bound));
+                }
+              std::uint32_t *out_j    = partner.data();
+              std::uint8_t  *out_code = image.data();
+              const std::size_t before   = size;
               const Vec3        xi       = pos[i];
               const double      ri       = rad[i];
               const bool        i_frozen = group[i] != free_particle;
               for (int e = 0; e < n_stencil; ++e)
                 {
-                  const StencilCell  &sc = stencil[e];
+                  const StencilRange &sr = stencil[e];
                   const std::uint32_t j_begin =
-                    sc.cell == own_cell ? static_cast<std::uint32_t>(i + 1) : cell_start[sc.cell];
-                  for (std::uint32_t j = j_begin; j < cell_start[sc.cell + 1]; ++j)
+                    sr.begin_cell == own_cell ? static_cast<std::uint32_t>(i + 1) : cell_start[sr.begin_cell];
+                  const std::uint32_t j_end = cell_start[sr.end_cell];
+                  for (std::uint32_t j = j_begin; j < j_end; ++j)
                     {
-                      if (i_frozen && group[j] != free_particle)
-                        continue;
                       Vec3 d = xi - pos[j];
-                      d.y -= sc.shift.y;
-                      d.x -= sc.shift.x;
-                      d.z -= sc.shift.z;
+                      d.y -= sr.shift.y;
+                      d.x -= sr.shift.x;
+                      d.z -= sr.shift.z;
                       const double rc = ri + rad[j] + skin;
-                      if (norm_square(d) < rc * rc)
-                        {
-                          partner.push_back(j);
-                          image.push_back(sc.code);
-                        }
+                      const bool   take = (norm_square(d) < rc * rc) &
+                                        !(i_frozen & (group[j] != free_particle));
+                      out_j[size]    = j;
+                      out_code[size] = sr.code;
+                      size += take;
                     }
                 }
-              first[i + 1] = static_cast<std::uint32_t>(partner.size() - before);
+              first[i + 1] = static_cast<std::uint32_t>(size - before);
             }
+          partner.resize(size);
+          image.resize(size);
         }
       else
         for (std::size_t i = range_start[t]; i < range_start[t + 1]; ++i)
