@@ -139,8 +139,8 @@ namespace granulo::dem
 
     struct OldContact
     {
-      std::int64_t partner_id;
-      Vec3         history;
+      std::uint32_t i, j;
+      Vec3          history;
     };
   } // namespace
 
@@ -169,14 +169,16 @@ namespace granulo::dem
     const std::size_t          n_cells = static_cast<std::size_t>(grid.n[0]) * grid.n[1] * grid.n[2];
     std::vector<std::uint32_t> cell_start(n_cells + 1, 0);
     std::vector<std::uint32_t> cell_of(n);
+#pragma omp parallel for schedule(static)
     for (std::size_t i = 0; i < n; ++i)
       {
         const Vec3 &x = particles.position[i];
         cell_of[i]    = static_cast<std::uint32_t>(
           grid.index(grid.coordinate(0, x.x), grid.coordinate(1, x.y),
                      grid.coordinate(2, x.z)));
-        ++cell_start[cell_of[i] + 1];
       }
+    for (std::size_t i = 0; i < n; ++i)
+      ++cell_start[cell_of[i] + 1];
     for (std::size_t c = 0; c < n_cells; ++c)
       cell_start[c + 1] += cell_start[c];
     std::vector<std::uint32_t> order(n), new_index(n);
@@ -190,34 +192,35 @@ namespace granulo::dem
         }
     }
 
-    // Springs of current contacts, keyed by new index and partner id.
-    std::vector<std::uint32_t> old_first(n + 1, 0);
-    std::vector<OldContact>    old_contacts;
+    // Springs of current contacts (nonzero history), by the new indices of
+    // the pair (i < j) and oriented for that order.
+    std::vector<OldContact> old_contacts;
     if (!list.partner.empty())
       {
-        for (std::size_t i = 0; i + 1 < list.first.size(); ++i)
-          for (std::uint32_t p = list.first[i]; p < list.first[i + 1]; ++p)
-            if (norm_square(list.history[p]) != 0)
-              {
-                ++old_first[new_index[i] + 1];
-                ++old_first[new_index[list.partner[p]] + 1];
-              }
-        for (std::size_t i = 0; i < n; ++i)
-          old_first[i + 1] += old_first[i];
-        old_contacts.resize(old_first[n]);
-        std::vector<std::uint32_t> fill(old_first.begin(), old_first.end() - 1);
-        for (std::size_t i = 0; i + 1 < list.first.size(); ++i)
-          for (std::uint32_t p = list.first[i]; p < list.first[i + 1]; ++p)
-            if (norm_square(list.history[p]) != 0)
-              {
-                const std::uint32_t j = list.partner[p];
-                old_contacts[fill[new_index[i]]++] = {particles.id[j], list.history[p]};
-                old_contacts[fill[new_index[j]]++] = {particles.id[i], -list.history[p]};
-              }
+        std::vector<std::vector<OldContact>> found(static_cast<std::size_t>(omp_get_max_threads()));
+        const std::size_t n_old = list.first.size() - 1;
+#pragma omp parallel
+        {
+          auto &mine = found[static_cast<std::size_t>(omp_get_thread_num())];
+#pragma omp for schedule(static)
+          for (std::size_t i = 0; i < n_old; ++i)
+            for (std::uint32_t p = list.first[i]; p < list.first[i + 1]; ++p)
+              if (norm_square(list.history[p]) != 0)
+                {
+                  const std::uint32_t a = new_index[i], b = new_index[list.partner[p]];
+                  if (a < b)
+                    mine.push_back({a, b, list.history[p]});
+                  else
+                    mine.push_back({b, a, -list.history[p]});
+                }
+        }
+        for (const auto &v : found)
+          old_contacts.insert(old_contacts.end(), v.begin(), v.end());
       }
 
     particles.permute(order);
     std::vector<std::uint32_t> cell_of_sorted(n);
+#pragma omp parallel for schedule(static)
     for (std::size_t k = 0; k < n; ++k)
       cell_of_sorted[k] = cell_of[order[k]];
 
@@ -476,7 +479,7 @@ namespace granulo::dem
     const std::size_t n_pairs = first[n];
     list.partner.resize(n_pairs);
     list.image.resize(n_pairs);
-    list.history.assign(n_pairs, Vec3());
+    list.history.resize(n_pairs);
     const int n_ranges = static_cast<int>(range_start.size()) - 1;
 #pragma omp parallel for schedule(static)
     for (int t = 0; t < n_ranges; ++t)
@@ -486,28 +489,29 @@ namespace granulo::dem
                   list.partner.begin() + offset);
         std::copy(list.scratch_image[t].begin(), list.scratch_image[t].end(),
                   list.image.begin() + offset);
+        std::fill(list.history.begin() + offset,
+                  list.history.begin() + offset + list.scratch_partner[t].size(), Vec3());
       }
-    // Carry the springs over.
+    // Carry the springs over (each old contact to its pair in the new list,
+    // if the pair is still listed).
 #pragma omp parallel for schedule(static)
-    for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t c = 0; c < old_contacts.size(); ++c)
       {
-        if (old_first[i] == old_first[i + 1])
-          continue;
-        for (std::uint32_t q = first[i]; q < first[i + 1]; ++q)
-          {
-            const std::int64_t partner_id = particles.id[list.partner[q]];
-            for (std::uint32_t c = old_first[i]; c < old_first[i + 1]; ++c)
-              if (old_contacts[c].partner_id == partner_id)
-                {
-                  list.history[q] = old_contacts[c].history;
-                  break;
-                }
-          }
+        const OldContact &o = old_contacts[c];
+        for (std::uint32_t q = first[o.i]; q < first[o.i + 1]; ++q)
+          if (list.partner[q] == o.j)
+            {
+              list.history[q] = o.history;
+              break;
+            }
       }
 
     build_incoming(list, n);
 
-    list.reference_position     = particles.position;
+    list.reference_position.resize(n);
+#pragma omp parallel for schedule(static)
+    for (std::size_t i = 0; i < n; ++i)
+      list.reference_position[i] = particles.position[i];
     list.reference_shear_offset = box.shear_offset;
     list.reference_height       = box.length.y;
     list.range                  = 2 * r_max;
@@ -518,6 +522,7 @@ namespace granulo::dem
   {
     const std::size_t n_pairs = list.partner.size();
     list.owner.resize(n_pairs);
+#pragma omp parallel for schedule(static)
     for (std::size_t i = 0; i < n; ++i)
       std::fill(list.owner.begin() + list.first[i], list.owner.begin() + list.first[i + 1],
                 static_cast<std::uint32_t>(i));
@@ -546,7 +551,9 @@ namespace granulo::dem
     // Incoming pairs are in pair order, so those from earlier blocks (owner
     // before the block of j) come first.
     list.incoming_cross_end.resize(n);
-    for (std::size_t b = 0; b + 1 < list.block_first.size(); ++b)
+    const std::size_t n_blocks = list.block_first.size() - 1;
+#pragma omp parallel for schedule(static)
+    for (std::size_t b = 0; b < n_blocks; ++b)
       for (std::uint32_t j = list.block_first[b]; j < list.block_first[b + 1]; ++j)
         {
           std::uint32_t k = list.incoming_first[j];

@@ -30,6 +30,7 @@ namespace granulo::dem
     void apply(std::vector<T> &v, const std::vector<std::uint32_t> &order)
     {
       std::vector<T> sorted(v.size());
+#pragma omp parallel for schedule(static)
       for (std::size_t k = 0; k < order.size(); ++k)
         sorted[k] = v[order[k]];
       v.swap(sorted);
