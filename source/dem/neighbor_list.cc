@@ -562,6 +562,10 @@ namespace granulo::dem
             ++k;
           list.incoming_cross_end[j] = k;
         }
+    list.cross_particles.clear();
+    for (std::size_t j = 0; j < n; ++j)
+      if (list.incoming_cross_end[j] != list.incoming_first[j])
+        list.cross_particles.push_back(static_cast<std::uint32_t>(j));
   }
 
   bool neighbor_list_is_stale(const NeighborList &list, const Box &box,

@@ -61,9 +61,20 @@ namespace granulo::dem
     finish_step_forces_only = false;
   }
 
+  void Simulation::list_wall_particles()
+  {
+    wall_particles.clear();
+    for (std::size_t i = 0; i < particles.size(); ++i)
+      if (!particles.is_free(i))
+        wall_particles.push_back(static_cast<std::uint32_t>(i));
+    wall_list_build = neighbors.n_builds;
+    wall_list_size  = particles.size();
+  }
+
   void Simulation::pack_all()
   {
     const std::size_t n = particles.size();
+    list_wall_particles();
     packed.resize(n);
 #pragma omp parallel for schedule(static)
     for (std::size_t i = 0; i < n; ++i)
@@ -150,40 +161,89 @@ namespace granulo::dem
 
     auto &p = particles;
     const std::size_t n = p.size();
-    double max_disp2 = 0;
-#pragma omp parallel for schedule(static) reduction(max : max_disp2)
-    for (std::size_t i = 0; i < n; ++i)
+    const int    *group = p.wall_group.data();
+    const double *inv_m = p.inv_mass.data(), *inv_i = p.inv_inertia.data();
+    const Vec3   *force = p.force.data(), *torque = p.torque.data();
+    Vec3         *vel = p.velocity.data(), *omg = p.omega.data(), *pos = p.position.data();
+    // First half kick and drift of every particle in SIMD lanes; the wall
+    // particles are then put back and moved as prescribed.
+    // (The particles are reordered only by list builds.)
+    if (wall_list_build != neighbors.n_builds || wall_list_size != n)
+      list_wall_particles();
+    const std::size_t n_walls = wall_particles.size();
+    wall_saved.resize(3 * n_walls);
+    for (std::size_t k = 0; k < n_walls; ++k)
       {
-        const int g = p.wall_group[i];
-        if (g == free_particle)
+        const std::uint32_t i = wall_particles[k];
+        wall_saved[3 * k]     = vel[i];
+        wall_saved[3 * k + 1] = pos[i];
+        wall_saved[3 * k + 2] = omg[i];
+      }
+    {
+      const double *f = &force[0].x, *t = &torque[0].x;
+      double       *v = &vel[0].x, *x = &pos[0].x, *w = &omg[0].x;
+#pragma omp parallel for simd schedule(static)
+      for (std::size_t i = 0; i < n; ++i)
+        {
+          const double a = dtf * inv_m[i], b = dtf * inv_i[i];
+          for (int k = 0; k < 3; ++k)
+            {
+              const std::size_t c = 3 * i + k;
+              v[c] += a * f[c];
+              x[c] += dt * v[c];
+              w[c] += b * t[c];
+            }
+        }
+    }
+    for (std::size_t k = 0; k < n_walls; ++k)
+      {
+        const std::uint32_t i = wall_particles[k];
+        vel[i] = wall_saved[3 * k];
+        pos[i] = wall_saved[3 * k + 1];
+        omg[i] = wall_saved[3 * k + 2];
+        const WallGroup &w = walls[group[i]];
+        if (w.motion == WallGroup::Motion::rotating)
           {
-            p.velocity[i] += (dtf * p.inv_mass[i]) * p.force[i];
-            p.position[i] += dt * p.velocity[i];
-            p.omega[i] += (dtf * p.inv_inertia[i]) * p.torque[i];
+            const auto [c, s] = rotation[group[i]];
+            Vec3 &x  = p.position[i];
+            const double rx = x.x - w.axis_x, ry = x.y - w.axis_y;
+            x.x = w.axis_x + c * rx - s * ry;
+            x.y = w.axis_y + s * rx + c * ry;
+            p.velocity[i] = {-w.angular_velocity * (x.y - w.axis_y),
+                             w.angular_velocity * (x.x - w.axis_x), 0.0};
+            p.omega[i] = {0.0, 0.0, w.angular_velocity};
           }
-        else
+        else if (w.motion == WallGroup::Motion::translating)
           {
-            const WallGroup &w = walls[g];
-            if (w.motion == WallGroup::Motion::rotating)
-              {
-                const auto [c, s] = rotation[g];
-                Vec3 &x  = p.position[i];
-                const double rx = x.x - w.axis_x, ry = x.y - w.axis_y;
-                x.x = w.axis_x + c * rx - s * ry;
-                x.y = w.axis_y + s * rx + c * ry;
-                p.velocity[i] = {-w.angular_velocity * (x.y - w.axis_y),
-                                 w.angular_velocity * (x.x - w.axis_x), 0.0};
-                p.omega[i] = {0.0, 0.0, w.angular_velocity};
-              }
-            else if (w.motion == WallGroup::Motion::translating)
-              {
-                p.velocity[i] = w.velocity;
-                p.position[i] += dt * w.velocity;
-              }
+            p.velocity[i] = w.velocity;
+            p.position[i] += dt * w.velocity;
           }
-        packed[i] = {p.position[i].x, p.position[i].y, p.position[i].z, p.radius[i]};
-        max_disp2 = std::max(max_disp2, norm_square(non_affine_displacement(
-                                          neighbors, box, p.position[i], i, time + dt)));
+      }
+    // Positions for the force kernel, and the displacement since the list
+    // build.
+    double max_disp2 = 0;
+    const double *rad = p.radius.data();
+    PositionRadius *pk = packed.data();
+    if (box.lees_edwards)
+      {
+#pragma omp parallel for schedule(static) reduction(max : max_disp2)
+        for (std::size_t i = 0; i < n; ++i)
+          {
+            pk[i] = {pos[i].x, pos[i].y, pos[i].z, rad[i]};
+            max_disp2 = std::max(max_disp2, norm_square(non_affine_displacement(
+                                              neighbors, box, pos[i], i, time + dt)));
+          }
+      }
+    else
+      {
+        const Vec3 *ref = neighbors.reference_position.data();
+#pragma omp parallel for simd schedule(static) reduction(max : max_disp2)
+        for (std::size_t i = 0; i < n; ++i)
+          {
+            pk[i] = {pos[i].x, pos[i].y, pos[i].z, rad[i]};
+            const double d2 = norm_square(pos[i] - ref[i]);
+            max_disp2 = max_disp2 > d2 ? max_disp2 : d2;
+          }
       }
 
     if (neighbor_list_is_stale(neighbors, box, std::sqrt(max_disp2), time + dt))
@@ -401,9 +461,12 @@ namespace granulo::dem
     const double      dtf = 0.5 * time_step;
     const auto       &nl  = neighbors;
     const bool        kick = !finish_step_forces_only;
+    // Pairs across blocks (the particles that have any, in pair order).
+    const std::size_t n_cross = nl.cross_particles.size();
 #pragma omp parallel for schedule(static)
-    for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t c = 0; c < n_cross; ++c)
       {
+        const std::uint32_t i = nl.cross_particles[c];
         Vec3 f = p.force[i], t = p.torque[i];
         for (std::uint32_t k = nl.incoming_first[i]; k < nl.incoming_cross_end[i]; ++k)
           {
@@ -412,20 +475,70 @@ namespace granulo::dem
             f -= incoming_forces[k].force_on_i;
             t -= incoming_forces[k].torque_on_j;
           }
-        if (p.wall_group[i] == free_particle)
-          {
-            f += p.mass[i] * gravity;
-            if (kick)
-              {
-                p.velocity[i] += (dtf * p.inv_mass[i]) * f;
-                p.omega[i] += (dtf * p.inv_inertia[i]) * t;
-              }
-            if (servo.active)
-              servo_term[i] += p.mass[i] * p.velocity[i].y * p.velocity[i].y;
-          }
         p.force[i]  = f;
         p.torque[i] = t;
       }
+    // Gravity and the second half kick of the free particles, in SIMD lanes
+    // (selects keep the wall particles' values bit for bit).
+    const double *mass = p.mass.data(), *inv_m = p.inv_mass.data(), *inv_i = p.inv_inertia.data();
+    Vec3       *force = p.force.data(), *torque = p.torque.data();
+    Vec3       *vel = p.velocity.data(), *omg = p.omega.data();
+    double     *w_yy = servo_term.data();
+    const double g[3] = {gravity.x, gravity.y, gravity.z};
+    const bool  with_servo = servo.active;
+    // Gravity and the second half kick of every particle in SIMD lanes; the
+    // wall particles (no gravity, no kick) are then put back.
+    if (wall_list_build != neighbors.n_builds || wall_list_size != n)
+      list_wall_particles();
+    const std::size_t n_walls = wall_particles.size();
+    wall_saved.resize(3 * n_walls);
+    for (std::size_t k = 0; k < n_walls; ++k)
+      {
+        const std::uint32_t i = wall_particles[k];
+        wall_saved[3 * k]     = force[i];
+        wall_saved[3 * k + 1] = vel[i];
+        wall_saved[3 * k + 2] = omg[i];
+      }
+    {
+      double *f = &force[0].x, *v = &vel[0].x, *w = &omg[0].x;
+      const double *t = &torque[0].x;
+      if (kick)
+        {
+#pragma omp parallel for simd schedule(static)
+          for (std::size_t i = 0; i < n; ++i)
+            {
+              const double m = mass[i], a = dtf * inv_m[i], b = dtf * inv_i[i];
+              for (int k = 0; k < 3; ++k)
+                {
+                  const std::size_t c = 3 * i + k;
+                  f[c] += m * g[k];
+                  v[c] += a * f[c];
+                  w[c] += b * t[c];
+                }
+            }
+        }
+      else
+        {
+#pragma omp parallel for simd schedule(static)
+          for (std::size_t i = 0; i < n; ++i)
+            {
+              const double m = mass[i];
+              for (int k = 0; k < 3; ++k)
+                f[3 * i + k] += m * g[k];
+            }
+        }
+    }
+    for (std::size_t k = 0; k < n_walls; ++k)
+      {
+        const std::uint32_t i = wall_particles[k];
+        force[i] = wall_saved[3 * k];
+        vel[i]   = wall_saved[3 * k + 1];
+        omg[i]   = wall_saved[3 * k + 2];
+      }
+    if (with_servo)
+      for (std::size_t i = 0; i < n; ++i)
+        if (p.is_free(i))
+          w_yy[i] += mass[i] * vel[i].y * vel[i].y;
     if (servo.active)
       servo.measured_syy = deterministic_sum(n, servo_term.data()) / box.volume();
 

@@ -41,6 +41,8 @@ namespace granulo::dem
     /// Incoming slots of particle j from pairs of earlier blocks:
     /// [incoming_first[j], incoming_cross_end[j]).
     std::vector<std::uint32_t> incoming_cross_end;
+    /// Particles with any such slot, ascending.
+    std::vector<std::uint32_t> cross_particles;
     static constexpr std::uint32_t block_pairs = 8192;
 
     /// State at the last build, for the displacement criterion.

@@ -153,7 +153,14 @@ namespace granulo::dem
       double x, y, z, r;
     };
     std::vector<PositionRadius> packed;
+    /// Also lists the wall particles.
     void pack_all();
+    /// Indices of the wall particles, for the list build n_builds.
+    void list_wall_particles();
+    std::vector<std::uint32_t> wall_particles;
+    std::vector<Vec3>          wall_saved;
+    std::uint64_t              wall_list_build = ~0ull;
+    std::size_t                wall_list_size  = 0;
     std::vector<double> servo_term;
     /// Per-thread lanes of the force kernel (touching pairs of a chunk of
     /// particles, structure of arrays; `broken`: pairs that stopped touching).
