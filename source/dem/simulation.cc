@@ -309,7 +309,6 @@ namespace granulo::dem
     const PositionRadius *pk = packed.data();
     const Vec3       *vel   = p.velocity.data();
     const Vec3       *omg   = p.omega.data();
-    const double     *rad   = p.radius.data();
     const double     *inv_m = p.inv_mass.data();
     const std::uint32_t *first   = nl.first.data();
     const std::uint32_t *partner = nl.partner.data();
@@ -402,9 +401,9 @@ namespace granulo::dem
               dz[k]   = xi.z - xj.z - shift.position.z;
               rsq_[k] = dx[k] * dx[k] + dy[k] * dy[k] + dz[k] * dz[k];
               const Vec3 vr = vel[i] - vel[j] - shift.velocity;
-              ri_[k] = rad[i];
-              rj_[k] = rad[j];
-              me_[k] = 1.0 / (inv_m[i] + inv_m[j]);
+              ri_[k] = xi.r;
+              rj_[k] = xj.r;
+              me_[k] = inv_m[i] + inv_m[j];
               vx[k] = vr.x, vy[k] = vr.y, vz[k] = vr.z;
               wix[k] = omg[i].x, wiy[k] = omg[i].y, wiz[k] = omg[i].z;
               wjx[k] = omg[j].x, wjy[k] = omg[j].y, wjz[k] = omg[j].z;
@@ -418,7 +417,7 @@ namespace granulo::dem
               Vec3 shear{hx[k], hy[k], hz[k]}, f, tor;
               contact_force(law, Vec3{dx[k], dy[k], dz[k]}, rsq_[k], ri_[k], rj_[k],
                             Vec3{vx[k], vy[k], vz[k]}, Vec3{wix[k], wiy[k], wiz[k]},
-                            Vec3{wjx[k], wjy[k], wjz[k]}, me_[k], dt, shear, f, tor);
+                            Vec3{wjx[k], wjy[k], wjz[k]}, 1.0 / me_[k], dt, shear, f, tor);
               hx[k] = shear.x, hy[k] = shear.y, hz[k] = shear.z;
               fx[k] = f.x, fy[k] = f.y, fz[k] = f.z;
               tx[k] = tor.x, ty[k] = tor.y, tz[k] = tor.z;
