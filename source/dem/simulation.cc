@@ -71,6 +71,17 @@ namespace granulo::dem
     wall_list_size  = particles.size();
   }
 
+  std::pair<std::size_t, std::size_t> Simulation::thread_particles(int t, int nt) const
+  {
+    const auto       &bf = neighbors.block_first;
+    const std::size_t n  = particles.size();
+    const auto        tt = static_cast<std::size_t>(t), nn = static_cast<std::size_t>(nt);
+    if (bf.size() < 2 || bf.back() != n)
+      return {n * tt / nn, n * (tt + 1) / nn};
+    const std::size_t nb = bf.size() - 1;
+    return {bf[nb * tt / nn], bf[nb * (tt + 1) / nn]};
+  }
+
   void Simulation::pack_all()
   {
     const std::size_t n = particles.size();
@@ -182,8 +193,11 @@ namespace granulo::dem
     {
       const double *f = &force[0].x, *t = &torque[0].x;
       double       *v = &vel[0].x, *x = &pos[0].x, *w = &omg[0].x;
-#pragma omp parallel for simd schedule(static)
-      for (std::size_t i = 0; i < n; ++i)
+#pragma omp parallel
+      {
+        const auto range = thread_particles(omp_get_thread_num(), omp_get_num_threads());
+#pragma omp simd
+        for (std::size_t i = range.first; i < range.second; ++i)
         {
           const double a = dtf * inv_m[i], b = dtf * inv_i[i];
           for (int k = 0; k < 3; ++k)
@@ -194,6 +208,7 @@ namespace granulo::dem
               w[c] += b * t[c];
             }
         }
+      }
     }
     for (std::size_t k = 0; k < n_walls; ++k)
       {
@@ -226,24 +241,31 @@ namespace granulo::dem
     PositionRadius *pk = packed.data();
     if (box.lees_edwards)
       {
-#pragma omp parallel for schedule(static) reduction(max : max_disp2)
-        for (std::size_t i = 0; i < n; ++i)
+#pragma omp parallel reduction(max : max_disp2)
+        {
+          const auto range = thread_particles(omp_get_thread_num(), omp_get_num_threads());
+          for (std::size_t i = range.first; i < range.second; ++i)
           {
             pk[i] = {pos[i].x, pos[i].y, pos[i].z, rad[i]};
             max_disp2 = std::max(max_disp2, norm_square(non_affine_displacement(
                                               neighbors, box, pos[i], i, time + dt)));
           }
+        }
       }
     else
       {
         const Vec3 *ref = neighbors.reference_position.data();
-#pragma omp parallel for simd schedule(static) reduction(max : max_disp2)
-        for (std::size_t i = 0; i < n; ++i)
+#pragma omp parallel reduction(max : max_disp2)
+        {
+          const auto range = thread_particles(omp_get_thread_num(), omp_get_num_threads());
+#pragma omp simd reduction(max : max_disp2)
+          for (std::size_t i = range.first; i < range.second; ++i)
           {
             pk[i] = {pos[i].x, pos[i].y, pos[i].z, rad[i]};
             const double d2 = norm_square(pos[i] - ref[i]);
             max_disp2 = max_disp2 > d2 ? max_disp2 : d2;
           }
+        }
       }
 
     if (neighbor_list_is_stale(neighbors, box, std::sqrt(max_disp2), time + dt))
@@ -334,8 +356,10 @@ namespace granulo::dem
 #pragma omp parallel
     {
       ContactScratch &cs = contact_scratch[static_cast<std::size_t>(omp_get_thread_num())];
-#pragma omp for schedule(dynamic, 1)
-      for (std::size_t b = 0; b < n_blocks; ++b)
+      // Blocks in the same contiguous shares as thread_particles().
+      const std::size_t nt = static_cast<std::size_t>(omp_get_num_threads());
+      const std::size_t t  = static_cast<std::size_t>(omp_get_thread_num());
+      for (std::size_t b = n_blocks * t / nt; b < n_blocks * (t + 1) / nt; ++b)
       {
       const std::uint32_t block_begin = block_first[b], block_end = block_first[b + 1];
       for (std::size_t i = block_begin; i < block_end; ++i)
@@ -503,8 +527,11 @@ namespace granulo::dem
       const double *t = &torque[0].x;
       if (kick)
         {
-#pragma omp parallel for simd schedule(static)
-          for (std::size_t i = 0; i < n; ++i)
+#pragma omp parallel
+          {
+            const auto range = thread_particles(omp_get_thread_num(), omp_get_num_threads());
+#pragma omp simd
+            for (std::size_t i = range.first; i < range.second; ++i)
             {
               const double m = mass[i], a = dtf * inv_m[i], b = dtf * inv_i[i];
               for (int k = 0; k < 3; ++k)
@@ -515,16 +542,21 @@ namespace granulo::dem
                   w[c] += b * t[c];
                 }
             }
+          }
         }
       else
         {
-#pragma omp parallel for simd schedule(static)
-          for (std::size_t i = 0; i < n; ++i)
+#pragma omp parallel
+          {
+            const auto range = thread_particles(omp_get_thread_num(), omp_get_num_threads());
+#pragma omp simd
+            for (std::size_t i = range.first; i < range.second; ++i)
             {
               const double m = mass[i];
               for (int k = 0; k < 3; ++k)
                 f[3 * i + k] += m * g[k];
             }
+          }
         }
     }
     for (std::size_t k = 0; k < n_walls; ++k)

@@ -153,6 +153,11 @@ namespace granulo::dem
       double x, y, z, r;
     };
     std::vector<PositionRadius> packed;
+    /// Particles of thread @p t of @p nt in the per-particle passes: those
+    /// of its contiguous share of the force kernel's blocks, so that every
+    /// pass of a step finds its particles in the cache of the core that
+    /// wrote them last. Partitions never change results.
+    std::pair<std::size_t, std::size_t> thread_particles(int t, int nt) const;
     /// Also lists the wall particles.
     void pack_all();
     /// Indices of the wall particles, for the list build n_builds.
