@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <omp.h>
 
 namespace granulo::dem
 {
@@ -60,9 +61,31 @@ namespace granulo::dem
     finish_step_forces_only = false;
   }
 
+  void Simulation::list_wall_particles()
+  {
+    wall_particles.clear();
+    for (std::size_t i = 0; i < particles.size(); ++i)
+      if (!particles.is_free(i))
+        wall_particles.push_back(static_cast<std::uint32_t>(i));
+    wall_list_build = neighbors.n_builds;
+    wall_list_size  = particles.size();
+  }
+
+  std::pair<std::size_t, std::size_t> Simulation::thread_particles(int t, int nt) const
+  {
+    const auto       &bf = neighbors.block_first;
+    const std::size_t n  = particles.size();
+    const auto        tt = static_cast<std::size_t>(t), nn = static_cast<std::size_t>(nt);
+    if (bf.size() < 2 || bf.back() != n)
+      return {n * tt / nn, n * (tt + 1) / nn};
+    const std::size_t nb = bf.size() - 1;
+    return {bf[nb * tt / nn], bf[nb * (tt + 1) / nn]};
+  }
+
   void Simulation::pack_all()
   {
     const std::size_t n = particles.size();
+    list_wall_particles();
     packed.resize(n);
 #pragma omp parallel for schedule(static)
     for (std::size_t i = 0; i < n; ++i)
@@ -149,40 +172,100 @@ namespace granulo::dem
 
     auto &p = particles;
     const std::size_t n = p.size();
-    double max_disp2 = 0;
-#pragma omp parallel for schedule(static) reduction(max : max_disp2)
-    for (std::size_t i = 0; i < n; ++i)
+    const int    *group = p.wall_group.data();
+    const double *inv_m = p.inv_mass.data(), *inv_i = p.inv_inertia.data();
+    const Vec3   *force = p.force.data(), *torque = p.torque.data();
+    Vec3         *vel = p.velocity.data(), *omg = p.omega.data(), *pos = p.position.data();
+    // First half kick and drift of every particle in SIMD lanes; the wall
+    // particles are then put back and moved as prescribed.
+    // (The particles are reordered only by list builds.)
+    if (wall_list_build != neighbors.n_builds || wall_list_size != n)
+      list_wall_particles();
+    const std::size_t n_walls = wall_particles.size();
+    wall_saved.resize(3 * n_walls);
+    for (std::size_t k = 0; k < n_walls; ++k)
       {
-        const int g = p.wall_group[i];
-        if (g == free_particle)
+        const std::uint32_t i = wall_particles[k];
+        wall_saved[3 * k]     = vel[i];
+        wall_saved[3 * k + 1] = pos[i];
+        wall_saved[3 * k + 2] = omg[i];
+      }
+    {
+      const double *f = &force[0].x, *t = &torque[0].x;
+      double       *v = &vel[0].x, *x = &pos[0].x, *w = &omg[0].x;
+#pragma omp parallel
+      {
+        const auto range = thread_particles(omp_get_thread_num(), omp_get_num_threads());
+#pragma omp simd
+        for (std::size_t i = range.first; i < range.second; ++i)
+        {
+          const double a = dtf * inv_m[i], b = dtf * inv_i[i];
+          for (int k = 0; k < 3; ++k)
+            {
+              const std::size_t c = 3 * i + k;
+              v[c] += a * f[c];
+              x[c] += dt * v[c];
+              w[c] += b * t[c];
+            }
+        }
+      }
+    }
+    for (std::size_t k = 0; k < n_walls; ++k)
+      {
+        const std::uint32_t i = wall_particles[k];
+        vel[i] = wall_saved[3 * k];
+        pos[i] = wall_saved[3 * k + 1];
+        omg[i] = wall_saved[3 * k + 2];
+        const WallGroup &w = walls[group[i]];
+        if (w.motion == WallGroup::Motion::rotating)
           {
-            p.velocity[i] += (dtf * p.inv_mass[i]) * p.force[i];
-            p.position[i] += dt * p.velocity[i];
-            p.omega[i] += (dtf * p.inv_inertia[i]) * p.torque[i];
+            const auto [c, s] = rotation[group[i]];
+            Vec3 &x  = p.position[i];
+            const double rx = x.x - w.axis_x, ry = x.y - w.axis_y;
+            x.x = w.axis_x + c * rx - s * ry;
+            x.y = w.axis_y + s * rx + c * ry;
+            p.velocity[i] = {-w.angular_velocity * (x.y - w.axis_y),
+                             w.angular_velocity * (x.x - w.axis_x), 0.0};
+            p.omega[i] = {0.0, 0.0, w.angular_velocity};
           }
-        else
+        else if (w.motion == WallGroup::Motion::translating)
           {
-            const WallGroup &w = walls[g];
-            if (w.motion == WallGroup::Motion::rotating)
-              {
-                const auto [c, s] = rotation[g];
-                Vec3 &x  = p.position[i];
-                const double rx = x.x - w.axis_x, ry = x.y - w.axis_y;
-                x.x = w.axis_x + c * rx - s * ry;
-                x.y = w.axis_y + s * rx + c * ry;
-                p.velocity[i] = {-w.angular_velocity * (x.y - w.axis_y),
-                                 w.angular_velocity * (x.x - w.axis_x), 0.0};
-                p.omega[i] = {0.0, 0.0, w.angular_velocity};
-              }
-            else if (w.motion == WallGroup::Motion::translating)
-              {
-                p.velocity[i] = w.velocity;
-                p.position[i] += dt * w.velocity;
-              }
+            p.velocity[i] = w.velocity;
+            p.position[i] += dt * w.velocity;
           }
-        packed[i] = {p.position[i].x, p.position[i].y, p.position[i].z, p.radius[i]};
-        max_disp2 = std::max(max_disp2, norm_square(non_affine_displacement(
-                                          neighbors, box, p.position[i], i, time + dt)));
+      }
+    // Positions for the force kernel, and the displacement since the list
+    // build.
+    double max_disp2 = 0;
+    const double *rad = p.radius.data();
+    PositionRadius *pk = packed.data();
+    if (box.lees_edwards)
+      {
+#pragma omp parallel reduction(max : max_disp2)
+        {
+          const auto range = thread_particles(omp_get_thread_num(), omp_get_num_threads());
+          for (std::size_t i = range.first; i < range.second; ++i)
+          {
+            pk[i] = {pos[i].x, pos[i].y, pos[i].z, rad[i]};
+            max_disp2 = std::max(max_disp2, norm_square(non_affine_displacement(
+                                              neighbors, box, pos[i], i, time + dt)));
+          }
+        }
+      }
+    else
+      {
+        const Vec3 *ref = neighbors.reference_position.data();
+#pragma omp parallel reduction(max : max_disp2)
+        {
+          const auto range = thread_particles(omp_get_thread_num(), omp_get_num_threads());
+#pragma omp simd reduction(max : max_disp2)
+          for (std::size_t i = range.first; i < range.second; ++i)
+          {
+            pk[i] = {pos[i].x, pos[i].y, pos[i].z, rad[i]};
+            const double d2 = norm_square(pos[i] - ref[i]);
+            max_disp2 = max_disp2 > d2 ? max_disp2 : d2;
+          }
+        }
       }
 
     if (neighbor_list_is_stale(neighbors, box, std::sqrt(max_disp2), time + dt))
@@ -199,16 +282,15 @@ namespace granulo::dem
   void Simulation::compute_forces()
   {
     const std::size_t n = particles.size();
-    own_force.resize(n);
-    own_torque.resize(n);
     servo_term.resize(n);
-    if (pair_forces.size() != neighbors.n_pairs() || touching.size() != neighbors.n_pairs() ||
+    if (incoming_forces.size() != neighbors.n_pairs() || touching.size() != neighbors.n_pairs() ||
         neighbors.n_builds != touching_build)
       {
         // New list (or restart): treat every pair as touching once, so the
         // first pass clears the springs of the pairs that do not touch.
-        pair_forces.resize(neighbors.n_pairs());
+        incoming_forces.resize(neighbors.n_pairs());
         touching.assign(neighbors.n_pairs(), 1);
+        incoming_touching.assign(neighbors.n_pairs(), 1);
         touching_build = neighbors.n_builds;
       }
     if (contact.model == ContactModel::thesis)
@@ -229,6 +311,16 @@ namespace granulo::dem
       }
   }
 
+  void Simulation::ContactScratch::reserve(std::size_t n)
+  {
+    if (n <= capacity)
+      return;
+    capacity = n + n / 2;
+    pair.resize(capacity);
+    broken.resize(capacity);
+    data.resize(n_fields * capacity);
+  }
+
   template <class Law, bool with_virial>
   void Simulation::compute_pair_forces(const Law &law)
   {
@@ -236,60 +328,153 @@ namespace granulo::dem
     const double      dt    = time_step;
     const auto       &p     = particles;
     const auto       &nl    = neighbors;
-    const std::size_t n     = p.size();
-    const Vec3       *pos   = p.position.data();
     const PositionRadius *pk = packed.data();
     const Vec3       *vel   = p.velocity.data();
     const Vec3       *omg   = p.omega.data();
-    const double     *rad   = p.radius.data();
     const double     *inv_m = p.inv_mass.data();
+    const std::uint32_t *first   = nl.first.data();
+    const std::uint32_t *partner = nl.partner.data();
+    const std::uint8_t  *image   = nl.image.data();
+    const std::uint32_t *owner   = nl.owner.data();
     Vec3             *hist  = neighbors.history.data();
-    PairForce        *pf    = pair_forces.data();
+    PairForce        *pf    = incoming_forces.data();
     std::uint8_t     *touch = touching.data();
+    std::uint8_t     *in_touch = incoming_touching.data();
+    const std::uint32_t *slot = nl.incoming_slot.data();
+    Vec3             *acc_f = particles.force.data();
+    Vec3             *acc_t = particles.torque.data();
+    const std::uint32_t *block_first = nl.block_first.data();
+    const bool        record = record_pair_forces;
+    double           *w_yy  = servo_term.data();
 
-#pragma omp parallel for schedule(static)
-    for (std::size_t i = 0; i < n; ++i)
+    // Particles in chunks: (1) select the touching pairs of the chunk
+    // (branch free), (2) gather their inputs into lanes, (3) evaluate the
+    // contacts in SIMD lanes, (4) write the results back in pair order.
+    constexpr std::size_t chunk    = 64;
+    const std::size_t     n_blocks = nl.block_first.size() - 1;
+    contact_scratch.resize(static_cast<std::size_t>(omp_get_max_threads()));
+#pragma omp parallel
+    {
+      ContactScratch &cs = contact_scratch[static_cast<std::size_t>(omp_get_thread_num())];
+      // Blocks in the same contiguous shares as thread_particles().
+      const std::size_t nt = static_cast<std::size_t>(omp_get_num_threads());
+      const std::size_t t  = static_cast<std::size_t>(omp_get_thread_num());
+      for (std::size_t b = n_blocks * t / nt; b < n_blocks * (t + 1) / nt; ++b)
       {
-        const Vec3   xi = pos[i], vi = vel[i], wi = omg[i];
-        const double ri = rad[i], inv_mi = inv_m[i];
-        Vec3         fi, ti;
-        double       w_yy = 0;
-        for (std::uint32_t q = nl.first[i]; q < nl.first[i + 1]; ++q)
-          {
-            const std::uint32_t   j     = nl.partner[q];
-            const ImageShift     &shift = table[nl.image[q]];
-            const PositionRadius &xj    = pk[j];
-            const Vec3 d{xi.x - xj.x - shift.position.x, xi.y - xj.y - shift.position.y,
-                         xi.z - xj.z - shift.position.z};
-            const double rsq = norm_square(d);
-            const double rs  = ri + xj.r;
-            if (rsq >= rs * rs)
-              {
-                if (touch[q])
-                  {
-                    hist[q]  = Vec3();
-                    touch[q] = 0;
-                  }
-                continue;
-              }
-            touch[q] = 1;
-            const Vec3   vr    = vi - vel[j] - shift.velocity;
-            const double m_eff = 1.0 / (inv_mi + inv_m[j]);
-            Vec3         f, tor;
-            contact_force(law, d, rsq, ri, rad[j], vr, wi, omg[j], m_eff, dt,
-                          hist[q], f, tor);
-            fi += f;
-            ti -= ri * tor;
-            pf[q].force_on_i  = f;
-            pf[q].torque_on_j = rad[j] * tor;
-            if constexpr (with_virial)
-              w_yy += f.y * d.y;
-          }
-        own_force[i]  = fi;
-        own_torque[i] = ti;
-        if constexpr (with_virial)
-          servo_term[i] = w_yy;
+      const std::uint32_t block_begin = block_first[b], block_end = block_first[b + 1];
+      for (std::size_t i = block_begin; i < block_end; ++i)
+        {
+          acc_f[i] = Vec3();
+          acc_t[i] = Vec3();
+          if constexpr (with_virial)
+            w_yy[i] = 0;
+        }
+      for (std::size_t i_begin = block_begin; i_begin < block_end; i_begin += chunk)
+        {
+          const std::size_t i_end = std::min<std::size_t>(block_end, i_begin + chunk);
+          cs.reserve(first[i_end] - first[i_begin]);
+          std::uint32_t *cq = cs.pair.data();
+          std::uint32_t *cb = cs.broken.data();
+          double *const  lane = cs.data.data();
+          const std::size_t cap = cs.capacity;
+          double *dx = lane, *dy = dx + cap, *dz = dy + cap, *rsq_ = dz + cap;
+          double *ri_ = rsq_ + cap, *rj_ = ri_ + cap, *me_ = rj_ + cap;
+          double *vx = me_ + cap, *vy = vx + cap, *vz = vy + cap;
+          double *wix = vz + cap, *wiy = wix + cap, *wiz = wiy + cap;
+          double *wjx = wiz + cap, *wjy = wjx + cap, *wjz = wjy + cap;
+          double *hx = wjz + cap, *hy = hx + cap, *hz = hy + cap;
+          double *fx = hz + cap, *fy = fx + cap, *fz = fy + cap;
+          double *tx = fz + cap, *ty = tx + cap, *tz = ty + cap;
+
+          // (1) Select, branch free over the flat pair range: a contact
+          // enters the lanes, a pair that stopped touching enters the list
+          // of springs to clear.
+          const std::uint32_t q_begin = first[i_begin], q_end = first[i_end];
+          std::size_t m = 0, n_broken = 0;
+          for (std::uint32_t q = q_begin; q < q_end; ++q)
+            {
+              const PositionRadius &xi    = pk[owner[q]];
+              const PositionRadius &xj    = pk[partner[q]];
+              const Vec3           &shift = table[image[q]].position;
+              const double ddx = xi.x - xj.x - shift.x;
+              const double ddy = xi.y - xj.y - shift.y;
+              const double ddz = xi.z - xj.z - shift.z;
+              const double rsq = ddx * ddx + ddy * ddy + ddz * ddz;
+              const double rs  = xi.r + xj.r;
+              const std::uint8_t t = rsq < rs * rs;
+              cb[n_broken] = q;
+              n_broken += touch[q] & (t ^ 1);
+              touch[q] = t;
+              cq[m]    = q;
+              m += t;
+            }
+          for (std::size_t k = 0; k < n_broken; ++k)
+            {
+              hist[cb[k]]           = Vec3();
+              in_touch[slot[cb[k]]] = 0;
+            }
+
+          // (2) Gather.
+          for (std::size_t k = 0; k < m; ++k)
+            {
+              const std::uint32_t q = cq[k], i = owner[q], j = partner[q];
+              const ImageShift   &shift = table[image[q]];
+              const PositionRadius &xi = pk[i], &xj = pk[j];
+              dx[k]   = xi.x - xj.x - shift.position.x;
+              dy[k]   = xi.y - xj.y - shift.position.y;
+              dz[k]   = xi.z - xj.z - shift.position.z;
+              rsq_[k] = dx[k] * dx[k] + dy[k] * dy[k] + dz[k] * dz[k];
+              const Vec3 vr = vel[i] - vel[j] - shift.velocity;
+              ri_[k] = xi.r;
+              rj_[k] = xj.r;
+              me_[k] = inv_m[i] + inv_m[j];
+              vx[k] = vr.x, vy[k] = vr.y, vz[k] = vr.z;
+              wix[k] = omg[i].x, wiy[k] = omg[i].y, wiz[k] = omg[i].z;
+              wjx[k] = omg[j].x, wjy[k] = omg[j].y, wjz[k] = omg[j].z;
+              hx[k] = hist[q].x, hy[k] = hist[q].y, hz[k] = hist[q].z;
+            }
+
+          // (3) Evaluate.
+#pragma omp simd
+          for (std::size_t k = 0; k < m; ++k)
+            {
+              Vec3 shear{hx[k], hy[k], hz[k]}, f, tor;
+              contact_force(law, Vec3{dx[k], dy[k], dz[k]}, rsq_[k], ri_[k], rj_[k],
+                            Vec3{vx[k], vy[k], vz[k]}, Vec3{wix[k], wiy[k], wiz[k]},
+                            Vec3{wjx[k], wjy[k], wjz[k]}, 1.0 / me_[k], dt, shear, f, tor);
+              hx[k] = shear.x, hy[k] = shear.y, hz[k] = shear.z;
+              fx[k] = f.x, fy[k] = f.y, fz[k] = f.z;
+              tx[k] = tor.x, ty[k] = tor.y, tz[k] = tor.z;
+            }
+
+          // (4) Add the forces in pair order.
+          for (std::size_t k = 0; k < m; ++k)
+            {
+              const std::uint32_t q = cq[k], i = owner[q], j = partner[q];
+              const std::uint32_t s = slot[q];
+              const Vec3 f{fx[k], fy[k], fz[k]}, tor{tx[k], ty[k], tz[k]};
+              const Vec3 tor_j = rj_[k] * tor;
+              hist[q] = Vec3{hx[k], hy[k], hz[k]};
+              acc_f[i] += f;
+              acc_t[i] -= ri_[k] * tor;
+              if (j < block_end)
+                {
+                  acc_f[j] -= f;
+                  acc_t[j] -= tor_j;
+                  if (record)
+                    pf[s] = {f, tor_j};
+                }
+              else
+                {
+                  pf[s]       = {f, tor_j};
+                  in_touch[s] = 1;
+                }
+              if constexpr (with_virial)
+                w_yy[i] += f.y * dy[k];
+            }
+        }
       }
+    }
   }
 
   void Simulation::finish_step()
@@ -299,32 +484,92 @@ namespace granulo::dem
     const double      dtf = 0.5 * time_step;
     const auto       &nl  = neighbors;
     const bool        kick = !finish_step_forces_only;
+    // Pairs across blocks (the particles that have any, in pair order).
+    const std::size_t n_cross = nl.cross_particles.size();
 #pragma omp parallel for schedule(static)
-    for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t c = 0; c < n_cross; ++c)
       {
-        Vec3 f = own_force[i], t = own_torque[i];
-        for (std::uint32_t k = nl.incoming_first[i]; k < nl.incoming_first[i + 1]; ++k)
+        const std::uint32_t i = nl.cross_particles[c];
+        Vec3 f = p.force[i], t = p.torque[i];
+        for (std::uint32_t k = nl.incoming_first[i]; k < nl.incoming_cross_end[i]; ++k)
           {
-            const std::uint32_t q = nl.incoming_pair[k];
-            if (!touching[q])
+            if (!incoming_touching[k])
               continue;
-            f -= pair_forces[q].force_on_i;
-            t -= pair_forces[q].torque_on_j;
-          }
-        if (p.wall_group[i] == free_particle)
-          {
-            f += p.mass[i] * gravity;
-            if (kick)
-              {
-                p.velocity[i] += (dtf * p.inv_mass[i]) * f;
-                p.omega[i] += (dtf * p.inv_inertia[i]) * t;
-              }
-            if (servo.active)
-              servo_term[i] += p.mass[i] * p.velocity[i].y * p.velocity[i].y;
+            f -= incoming_forces[k].force_on_i;
+            t -= incoming_forces[k].torque_on_j;
           }
         p.force[i]  = f;
         p.torque[i] = t;
       }
+    // Gravity and the second half kick of the free particles, in SIMD lanes
+    // (selects keep the wall particles' values bit for bit).
+    const double *mass = p.mass.data(), *inv_m = p.inv_mass.data(), *inv_i = p.inv_inertia.data();
+    Vec3       *force = p.force.data(), *torque = p.torque.data();
+    Vec3       *vel = p.velocity.data(), *omg = p.omega.data();
+    double     *w_yy = servo_term.data();
+    const double g[3] = {gravity.x, gravity.y, gravity.z};
+    const bool  with_servo = servo.active;
+    // Gravity and the second half kick of every particle in SIMD lanes; the
+    // wall particles (no gravity, no kick) are then put back.
+    if (wall_list_build != neighbors.n_builds || wall_list_size != n)
+      list_wall_particles();
+    const std::size_t n_walls = wall_particles.size();
+    wall_saved.resize(3 * n_walls);
+    for (std::size_t k = 0; k < n_walls; ++k)
+      {
+        const std::uint32_t i = wall_particles[k];
+        wall_saved[3 * k]     = force[i];
+        wall_saved[3 * k + 1] = vel[i];
+        wall_saved[3 * k + 2] = omg[i];
+      }
+    {
+      double *f = &force[0].x, *v = &vel[0].x, *w = &omg[0].x;
+      const double *t = &torque[0].x;
+      if (kick)
+        {
+#pragma omp parallel
+          {
+            const auto range = thread_particles(omp_get_thread_num(), omp_get_num_threads());
+#pragma omp simd
+            for (std::size_t i = range.first; i < range.second; ++i)
+            {
+              const double m = mass[i], a = dtf * inv_m[i], b = dtf * inv_i[i];
+              for (int k = 0; k < 3; ++k)
+                {
+                  const std::size_t c = 3 * i + k;
+                  f[c] += m * g[k];
+                  v[c] += a * f[c];
+                  w[c] += b * t[c];
+                }
+            }
+          }
+        }
+      else
+        {
+#pragma omp parallel
+          {
+            const auto range = thread_particles(omp_get_thread_num(), omp_get_num_threads());
+#pragma omp simd
+            for (std::size_t i = range.first; i < range.second; ++i)
+            {
+              const double m = mass[i];
+              for (int k = 0; k < 3; ++k)
+                f[3 * i + k] += m * g[k];
+            }
+          }
+        }
+    }
+    for (std::size_t k = 0; k < n_walls; ++k)
+      {
+        const std::uint32_t i = wall_particles[k];
+        force[i] = wall_saved[3 * k];
+        vel[i]   = wall_saved[3 * k + 1];
+        omg[i]   = wall_saved[3 * k + 2];
+      }
+    if (with_servo)
+      for (std::size_t i = 0; i < n; ++i)
+        if (p.is_free(i))
+          w_yy[i] += mass[i] * vel[i].y * vel[i].y;
     if (servo.active)
       servo.measured_syy = deterministic_sum(n, servo_term.data()) / box.volume();
 

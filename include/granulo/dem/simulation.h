@@ -99,19 +99,33 @@ namespace granulo::dem
 
     NeighborList neighbors;
     /// Per pair of the current step: force on i and torque on j, side by
-    /// side so that the gather reads one cache line per pair.
+    /// side, stored at the pair's incoming slot of its partner j
+    /// (neighbors.incoming_slot). Written for pairs whose partner is in a
+    /// later block (see NeighborList) and, when record_pair_forces is set,
+    /// for every contact.
     struct PairForce
     {
       Vec3 force_on_i;
       Vec3 torque_on_j;
     };
-    std::vector<PairForce> pair_forces;
-    /// Whether the pair touched in the current step. Most listed pairs are
-    /// within the skin but not touching: for them neither the history nor
-    /// pair_forces are written or read again (pair_forces is stale there).
-    std::vector<std::uint8_t> touching;
+    /// Indexed by incoming slot; stale where the pair does not touch.
+    std::vector<PairForce> incoming_forces;
+    /// Whether the pair touched in the current step, by pair and by incoming
+    /// slot. Most listed pairs are within the skin but not touching: for
+    /// them neither the history nor incoming_forces are written or read.
+    std::vector<std::uint8_t> touching, incoming_touching;
+    /// Store every pair force of the next force pass (for contact stresses,
+    /// pair_force_on_i); otherwise only those the gather needs. The run
+    /// loop sets it for the steps it measures.
+    bool record_pair_forces = true;
 
     bool in_contact(std::size_t pair) const { return touching[pair] != 0; }
+    /// Force on i of the pair, valid where in_contact after a force pass
+    /// with record_pair_forces.
+    const Vec3 &pair_force_on_i(std::size_t pair) const
+    {
+      return incoming_forces[neighbors.incoming_slot[pair]].force_on_i;
+    }
 
     /// Build the neighbour list and compute the initial forces.
     void initialize(double skin);
@@ -132,7 +146,6 @@ namespace granulo::dem
     void read_checkpoint(std::istream &in);
 
   private:
-    std::vector<Vec3>   own_force, own_torque;
     /// Position and radius side by side (one 32-byte load per partner in
     /// the force kernel), refreshed by the drift and after list builds.
     struct alignas(32) PositionRadius
@@ -140,8 +153,31 @@ namespace granulo::dem
       double x, y, z, r;
     };
     std::vector<PositionRadius> packed;
+    /// Particles of thread @p t of @p nt in the per-particle passes: those
+    /// of its contiguous share of the force kernel's blocks, so that every
+    /// pass of a step finds its particles in the cache of the core that
+    /// wrote them last. Partitions never change results.
+    std::pair<std::size_t, std::size_t> thread_particles(int t, int nt) const;
+    /// Also lists the wall particles.
     void pack_all();
+    /// Indices of the wall particles, for the list build n_builds.
+    void list_wall_particles();
+    std::vector<std::uint32_t> wall_particles;
+    std::vector<Vec3>          wall_saved;
+    std::uint64_t              wall_list_build = ~0ull;
+    std::size_t                wall_list_size  = 0;
     std::vector<double> servo_term;
+    /// Per-thread lanes of the force kernel (touching pairs of a chunk of
+    /// particles, structure of arrays; `broken`: pairs that stopped touching).
+    struct ContactScratch
+    {
+      static constexpr std::size_t n_fields = 25;
+      std::size_t                capacity = 0;
+      std::vector<std::uint32_t> pair, broken;
+      std::vector<double>        data;
+      void reserve(std::size_t n);
+    };
+    std::vector<ContactScratch> contact_scratch;
     /// initialize() computes forces without a velocity half-kick.
     bool finish_step_forces_only = false;
     /// neighbors.n_builds when `touching` was last reset.
