@@ -603,6 +603,26 @@ namespace granulo::fem
   }
 
   template <int dim>
+  bool
+  SteadySolver<dim>::solve_linearised(const AffineConstraints<double> &constraints,
+                                      Vector<double>                  &delta)
+  {
+    SparseDirectUMFPACK direct;
+    try
+      {
+        direct.initialize(system_matrix);
+      }
+    catch (const ExceptionBase &)
+      {
+        return false; // singular
+      }
+    ++linear_solves;
+    direct.vmult(delta, residual);
+    constraints.distribute(delta);
+    return true;
+  }
+
+  template <int dim>
   double SteadySolver<dim>::newton_step(const int    frozen_component,
                                         const double tolerance,
                                         double      &norm)
@@ -618,19 +638,9 @@ namespace granulo::fem
     if (norm < tolerance)
       return 0.;
 
-    SparseDirectUMFPACK direct;
-    try
-      {
-        direct.initialize(system_matrix);
-      }
-    catch (const ExceptionBase &)
-      {
-        return -1.;
-      }
-    ++linear_solves;
     Vector<double> delta(solution.size());
-    direct.vmult(delta, residual);
-    constraints.distribute(delta);
+    if (!solve_linearised(constraints, delta))
+      return -1.;
 
     const double merit0 = scaled_residual_rms(residual);
     // Backtracking (Armijo) on the scaled residual; if no step length gives
@@ -702,18 +712,8 @@ namespace granulo::fem
       {
         assemble_system(solution, &constraints, &system_matrix, residual,
                         &frozen);
-        SparseDirectUMFPACK direct;
-        try
-          {
-            direct.initialize(system_matrix);
-          }
-        catch (const ExceptionBase &)
-          {
-            break;
-          }
-        ++linear_solves;
-        direct.vmult(delta, residual);
-        constraints.distribute(delta);
+        if (!solve_linearised(constraints, delta))
+          break;
         double change = 0;
         for (unsigned int i = 0; i < solution.size(); ++i)
           if (is_h_dof[i] && delta[i] != 0)

@@ -146,6 +146,10 @@ namespace granulo::fem
     /// @p tolerance, take one Newton step with backtracking; @p frozen_component >= 0 keeps
     /// that component fixed (Picard half-steps). Returns the step length, 0 if the
     /// residual is already below @p tolerance, -1 on failure.
+    /// delta = system_matrix^-1 residual by sparse LU, constraints
+    /// distributed; false if the matrix is singular.
+    bool solve_linearised(const dealii::AffineConstraints<double> &constraints,
+                          dealii::Vector<double>                  &delta);
     double newton_step(int frozen_component, double tolerance, double &norm);
     SolveReport solve_newton();
     /// Continuation predictor: omega at the current g, then g from the
