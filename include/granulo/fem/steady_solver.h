@@ -142,14 +142,14 @@ namespace granulo::fem
     /// Root mean square of the Jacobi-scaled residual, omega relative to
     /// the wall speed: the merit function of the globalisation.
     double scaled_residual_rms(const dealii::Vector<double> &R) const;
-    /// Assemble, and unless the scaled residual @p norm is already below
-    /// @p tolerance, take one Newton step with backtracking; @p frozen_component >= 0 keeps
-    /// that component fixed (Picard half-steps). Returns the step length, 0 if the
-    /// residual is already below @p tolerance, -1 on failure.
     /// delta = system_matrix^-1 residual by sparse LU, constraints
     /// distributed; false if the matrix is singular.
     bool solve_linearised(const dealii::AffineConstraints<double> &constraints,
                           dealii::Vector<double>                  &delta);
+    /// Assemble, and unless the scaled residual @p norm is already below
+    /// @p tolerance, take one Newton step with backtracking; @p frozen_component >= 0 keeps
+    /// that component fixed (Picard half-steps). Returns the step length, 0 if the
+    /// residual is already below @p tolerance, -1 on failure.
     double newton_step(int frozen_component, double tolerance, double &norm);
     SolveReport solve_newton();
     /// Continuation predictor: omega at the current g, then g from the
