@@ -71,6 +71,23 @@ namespace granulo::dem
     wall_list_size  = particles.size();
   }
 
+  void Simulation::save_wall_particles(const Vec3 *a, const Vec3 *b,
+                                       const Vec3 *c)
+  {
+    if (wall_list_build != neighbors.n_builds ||
+        wall_list_size != particles.size())
+      list_wall_particles();
+    const std::size_t n_walls = wall_particles.size();
+    wall_saved.resize(3 * n_walls);
+    for (std::size_t k = 0; k < n_walls; ++k)
+      {
+        const std::uint32_t i = wall_particles[k];
+        wall_saved[3 * k]     = a[i];
+        wall_saved[3 * k + 1] = b[i];
+        wall_saved[3 * k + 2] = c[i];
+      }
+  }
+
   std::pair<std::size_t, std::size_t> Simulation::thread_particles(int t, int nt) const
   {
     const auto       &bf = neighbors.block_first;
@@ -171,7 +188,6 @@ namespace granulo::dem
                        std::sin(walls[g].angular_velocity * dt)};
 
     auto &p = particles;
-    const std::size_t n = p.size();
     const int    *group = p.wall_group.data();
     const double *inv_m = p.inv_mass.data(), *inv_i = p.inv_inertia.data();
     const Vec3   *force = p.force.data(), *torque = p.torque.data();
@@ -179,17 +195,8 @@ namespace granulo::dem
     // First half kick and drift of every particle in SIMD lanes; the wall
     // particles are then put back and moved as prescribed.
     // (The particles are reordered only by list builds.)
-    if (wall_list_build != neighbors.n_builds || wall_list_size != n)
-      list_wall_particles();
+    save_wall_particles(vel, pos, omg);
     const std::size_t n_walls = wall_particles.size();
-    wall_saved.resize(3 * n_walls);
-    for (std::size_t k = 0; k < n_walls; ++k)
-      {
-        const std::uint32_t i = wall_particles[k];
-        wall_saved[3 * k]     = vel[i];
-        wall_saved[3 * k + 1] = pos[i];
-        wall_saved[3 * k + 2] = omg[i];
-      }
     {
       const double *f = &force[0].x, *t = &torque[0].x;
       double       *v = &vel[0].x, *x = &pos[0].x, *w = &omg[0].x;
@@ -511,17 +518,8 @@ namespace granulo::dem
     const bool  with_servo = servo.active;
     // Gravity and the second half kick of every particle in SIMD lanes; the
     // wall particles (no gravity, no kick) are then put back.
-    if (wall_list_build != neighbors.n_builds || wall_list_size != n)
-      list_wall_particles();
+    save_wall_particles(force, vel, omg);
     const std::size_t n_walls = wall_particles.size();
-    wall_saved.resize(3 * n_walls);
-    for (std::size_t k = 0; k < n_walls; ++k)
-      {
-        const std::uint32_t i = wall_particles[k];
-        wall_saved[3 * k]     = force[i];
-        wall_saved[3 * k + 1] = vel[i];
-        wall_saved[3 * k + 2] = omg[i];
-      }
     {
       double *f = &force[0].x, *v = &vel[0].x, *w = &omg[0].x;
       const double *t = &torque[0].x;

@@ -162,6 +162,10 @@ namespace granulo::dem
     void pack_all();
     /// Indices of the wall particles, for the list build n_builds.
     void list_wall_particles();
+    /// Refreshes that list if a build reordered the particles, and keeps a
+    /// copy of three per-particle vectors of the wall particles in
+    /// wall_saved (put back after the SIMD passes that treat all alike).
+    void save_wall_particles(const Vec3 *a, const Vec3 *b, const Vec3 *c);
     std::vector<std::uint32_t> wall_particles;
     std::vector<Vec3>          wall_saved;
     std::uint64_t              wall_list_build = ~0ull;
