@@ -48,18 +48,29 @@ TEST(dem_lammps_io, UnreadableDataFileIsAnInputErrorNamingTheLine)
     }
 }
 
+namespace
+{
+  /// Coarse-graining of the two-frame test dump: 2 bins along z, flow
+  /// along x, 2 averaging blocks.
+  RunParameters two_frame_dump(const std::string &scratch_name)
+  {
+    RunParameters prm;
+    prm.scene            = SceneType::lammps_dump;
+    prm.dump_file        = std::string(GRANULO_DEM_TEST_DATA) + "/two_frames.dump";
+    prm.gradient_axis    = 2;
+    prm.flow_axis        = 0;
+    prm.n_bins           = 2;
+    prm.n_blocks         = 2;
+    prm.output_directory = test::scratch(scratch_name);
+    return prm;
+  }
+} // namespace
+
 // Two frames with known velocities: the binned mean velocity is the average
 // over frames of the spheres in each bin (frozen type excluded).
 TEST(dem_lammps_io, DumpIsCoarseGrainedFrameByFrame)
 {
-  RunParameters prm;
-  prm.scene            = SceneType::lammps_dump;
-  prm.dump_file        = std::string(GRANULO_DEM_TEST_DATA) + "/two_frames.dump";
-  prm.gradient_axis    = 2;
-  prm.flow_axis        = 0;
-  prm.n_bins           = 2;
-  prm.n_blocks         = 2;
-  prm.output_directory = test::scratch("dump-cg");
+  RunParameters prm = two_frame_dump("dump-cg");
   ASSERT_TRUE(test::run(prm));
   const auto v   = test::csv_column(prm.output_directory + "/profile.csv", "v_x");
   const auto phi = test::csv_column(prm.output_directory + "/profile.csv", "phi");
@@ -78,15 +89,8 @@ TEST(dem_lammps_io, DumpIsCoarseGrainedFrameByFrame)
 // two frames and symmetrised: s_xz = 1000 Pa.
 TEST(dem_lammps_io, ContactDumpGivesContactStress)
 {
-  RunParameters prm;
-  prm.scene             = SceneType::lammps_dump;
-  prm.dump_file         = std::string(GRANULO_DEM_TEST_DATA) + "/two_frames.dump";
+  RunParameters prm     = two_frame_dump("dump-contacts");
   prm.contact_dump_file = std::string(GRANULO_DEM_TEST_DATA) + "/two_frames_contacts.dump";
-  prm.gradient_axis     = 2;
-  prm.flow_axis         = 0;
-  prm.n_bins            = 2;
-  prm.n_blocks          = 2;
-  prm.output_directory  = test::scratch("dump-contacts");
   ASSERT_TRUE(test::run(prm));
   const auto szz = test::csv_column(prm.output_directory + "/profile.csv", "s_zz");
   const auto sxz = test::csv_column(prm.output_directory + "/profile.csv", "s_xz");
