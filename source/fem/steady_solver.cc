@@ -696,6 +696,7 @@ namespace granulo::fem
     // creeping tail has to move (clipped at a factor 1e-4 per step where
     // the linearisation would make g negative).
     const Vector<double> start = solution;
+    const unsigned int   solves_before = linear_solves;
     assemble(true);
     start_norm = scaled_residual_norm(residual, solution);
     if (start_norm < tolerance)
@@ -708,7 +709,10 @@ namespace granulo::fem
     const AffineConstraints<double> &constraints =
       frozen_constraints[omega_component];
     Vector<double> delta(solution.size());
-    for (unsigned int k = 0; k < 30; ++k)
+    // An accepted prediction takes 2-4 corrections; one that needs more is
+    // nearly always discarded, so the work spent on it is capped (wide gap:
+    // 265 -> 204 linear solves, same iterations).
+    for (unsigned int k = 0; k < 6; ++k)
       {
         assemble_system(solution, &constraints, &system_matrix, residual,
                         &frozen);
@@ -739,7 +743,8 @@ namespace granulo::fem
               std::cout << "  fluidity predictor: residual " << std::scientific
                         << std::setprecision(3) << start_norm << " -> "
                         << predicted_norm << (better ? "" : ", discarded")
-                        << std::endl;
+                        << " (" << linear_solves - solves_before
+                        << " linear solves)" << std::endl;
             if (better)
               return true;
           }
@@ -854,7 +859,8 @@ namespace granulo::fem
           // solution.
           stage = newton_iterations(tolerance, final && t_next - t <= 0.3 ?
                                                  params.solver.max_iterations :
-                                                 30);
+                                                 30,
+                                    true);
         append_stage(total, stage);
         if (stage.converged)
           {
@@ -903,8 +909,14 @@ namespace granulo::fem
 
   template <int dim>
   SolveReport SteadySolver<dim>::newton_iterations(const double       tolerance,
-                                                   const unsigned int max_iterations)
+                                                   const unsigned int max_iterations,
+                                                   const bool give_up_when_stalled)
   {
+    // Tiny line-search steps in a row: the iterate is stuck far from the
+    // solution, and the remaining budget would be spent without progress.
+    constexpr double       tiny_step        = 1. / 64;
+    constexpr unsigned int stalled_in_a_row = 4;
+    unsigned int           tiny_steps       = 0;
     SolveReport report;
     NonlinearSolverParameters sp = params.solver;
     sp.tolerance      = tolerance;
@@ -928,6 +940,15 @@ namespace granulo::fem
           break;
         report.step_lengths.push_back(alpha);
         report.iterations = it + 1;
+        tiny_steps        = alpha < tiny_step ? tiny_steps + 1 : 0;
+        if (give_up_when_stalled && tiny_steps == stalled_in_a_row)
+          {
+            report.failure_reason =
+              "Newton stalled: " + std::to_string(stalled_in_a_row) +
+              " line-search steps below " + format(tiny_step) +
+              " in a row (last residual " + format(norm) + ")";
+            return report;
+          }
       }
     report.converged = norm < sp.tolerance;
     if (!report.converged)

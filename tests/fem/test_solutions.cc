@@ -226,7 +226,7 @@ INSTANTIATE_TEST_SUITE_P(
     ReferenceCase{"fast-jop",
                   {"Rheology/Local law=jop",
                    "Boundary conditions/Inner wall angular velocity=400"},
-                  3e-5, 3e-6, 190},
+                  3e-5, 3e-6, 105},
     ReferenceCase{"wide-gap", {"Geometry/Outer radius=0.46"}, 3e-6, 1e-7, 90},
     ReferenceCase{"A-0.05", {"Rheology/Nonlocal amplitude=0.05"}, 2e-5, 1e-6, 125},
     ReferenceCase{"A-5", {"Rheology/Nonlocal amplitude=5"}, 1e-6, 1e-7, 25},

@@ -160,7 +160,13 @@ namespace granulo::fem
     /// before the prediction.
     bool predict_fluidity(double tolerance, double &start_norm);
     SolveReport solve_nonlocal_newton();
-    SolveReport newton_iterations(double tolerance, unsigned int max_iterations);
+    /// Newton iterations to @p tolerance. With @p give_up_when_stalled, a
+    /// continuation stage stops as soon as the line search has cut the
+    /// step below 1/64 in several iterations running (a step that is too
+    /// long; the continuation then shortens it).
+    SolveReport newton_iterations(double       tolerance,
+                                  unsigned int max_iterations,
+                                  bool         give_up_when_stalled = false);
     SolveReport solve_picard();
     SolveReport solve_local();
 
