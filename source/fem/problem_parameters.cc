@@ -217,6 +217,15 @@ namespace granulo::fem
                       "residual.");
     prm.declare_entry("Verbose", "true", Bool(),
                       "Print the residual of every iteration.");
+    prm.declare_entry(
+      "Stress level shooting", "true", Bool(),
+      "1D non-local model with zero-flux fluidity walls: start from the "
+      "statically determinate stress (mu = mu_w x known shape), with the "
+      "fluidity that solves the fluidity equation for it and the wall stress "
+      "ratio mu_w found by a secant iteration on the wall speed (typically "
+      "3-5 speed evaluations, 10-15 linear solves). If it fails, or is off, "
+      "Newton uses continuation in A and in the wall speed from the uniform "
+      "initial guess. Applies to both methods.");
     prm.leave_subsection();
   }
 
@@ -230,6 +239,7 @@ namespace granulo::fem
     max_iterations = prm.get_integer("Maximum iterations");
     line_search    = prm.get_bool("Line search");
     verbose        = prm.get_bool("Verbose");
+    shooting       = prm.get_bool("Stress level shooting");
     prm.leave_subsection();
   }
 

@@ -98,6 +98,10 @@ namespace granulo::fem
       summary["step_lengths"]     = report.step_lengths;
       summary["n_dofs"]           = solver.n_dofs();
       summary["linear_solves"]    = report.linear_solves;
+      if (solver.nonlocal())
+        summary["stress_level_shooting"] = {
+          {"used", report.from_shooting},
+          {"speed_evaluations", report.shooting_evaluations}};
       summary["wall_time_s"]      = report.wall_time_s;
       summary["model"]            = p.rheology.model_name();
       summary["local_law"]        = p.rheology.law_name();

@@ -705,30 +705,10 @@ namespace granulo::fem
     // omega at the current g (linear: a step that cannot lower the residual
     // means it is already solved)
     newton_step(h_component, 0., norm);
-    const Vector<double>             frozen      = solution;
-    const AffineConstraints<double> &constraints =
-      frozen_constraints[omega_component];
-    Vector<double> delta(solution.size());
     // An accepted prediction takes 2-4 corrections; one that needs more is
     // nearly always discarded, so the work spent on it is capped (wide gap:
     // 265 -> 204 linear solves, same iterations).
-    for (unsigned int k = 0; k < 6; ++k)
-      {
-        assemble_system(solution, &constraints, &system_matrix, residual,
-                        &frozen);
-        if (!solve_linearised(constraints, delta))
-          break;
-        double change = 0;
-        for (unsigned int i = 0; i < solution.size(); ++i)
-          if (is_h_dof[i] && delta[i] != 0)
-            {
-              const double dh = std::log(std::max(1. - delta[i], 1e-4));
-              solution[i] += dh;
-              change = std::max(change, std::abs(dh));
-            }
-        if (change < 1e-2)
-          break;
-      }
+    solve_fluidity_at_frozen_stress(Vector<double>(solution), 6, 1e-4);
     // omega again, at the predicted g: the stress ratio follows.
     if (finite(solution))
       {
@@ -751,6 +731,327 @@ namespace granulo::fem
       }
     solution = start;
     return false;
+  }
+
+  template <int dim>
+  unsigned int SteadySolver<dim>::solve_fluidity_at_frozen_stress(
+    const Vector<double> &frozen,
+    const unsigned int    max_corrections,
+    const double          smallest_factor)
+  {
+    const AffineConstraints<double> &constraints =
+      frozen_constraints[omega_component];
+    Vector<double> delta(solution.size());
+    unsigned int   k = 0;
+    while (k < max_corrections)
+      {
+        assemble_system(solution, &constraints, &system_matrix, residual,
+                        &frozen);
+        if (!solve_linearised(constraints, delta))
+          break;
+        ++k;
+        double change = 0;
+        for (unsigned int i = 0; i < solution.size(); ++i)
+          if (is_h_dof[i] && delta[i] != 0)
+            {
+              const double dh = std::log(std::max(1. - delta[i], smallest_factor));
+              solution[i] += dh;
+              change = std::max(change, std::abs(dh));
+            }
+        if (change < 1e-2)
+          break;
+      }
+    return k;
+  }
+
+  template <int dim>
+  bool SteadySolver<dim>::solve_velocity_at_fixed_fluidity()
+  {
+    const AffineConstraints<double> &constraints =
+      frozen_constraints[h_component];
+    assemble_system(solution, &constraints, &system_matrix, residual);
+    Vector<double> delta(solution.size());
+    if (!solve_linearised(constraints, delta))
+      return false;
+    solution -= delta;
+    return finite(solution);
+  }
+
+  template <int dim>
+  double
+  SteadySolver<dim>::implied_speed_difference(const Vector<double> &frozen) const
+  {
+    const QGauss<dim> quadrature(fe->degree + 2);
+    FEValues<dim>     fe_values(*fe, quadrature,
+                            update_values | update_gradients |
+                              update_JxW_values);
+    const FEValuesExtractors::Scalar omega(omega_component);
+    const FEValuesExtractors::Scalar h(h_component);
+    const unsigned int               n_q = quadrature.size();
+    std::vector<Tensor<1, dim>>      frozen_grad_omega(n_q);
+    std::vector<double>              frozen_h(n_q), h_values(n_q);
+    double                           sum = 0;
+    for (const auto &cell : dof_handler.active_cell_iterators())
+      {
+        fe_values.reinit(cell);
+        fe_values[omega].get_function_gradients(frozen, frozen_grad_omega);
+        fe_values[h].get_function_values(frozen, frozen_h);
+        fe_values[h].get_function_values(solution, h_values);
+        for (unsigned int q = 0; q < n_q; ++q)
+          {
+            // mu g / s = |grad omega_frozen| g / g_frozen
+            sum += frozen_grad_omega[q].norm() *
+                   std::exp(h_values[q] - frozen_h[q]) *
+                   fe_values.JxW(q);
+          }
+      }
+    return sum;
+  }
+
+  template <int dim>
+  void SteadySolver<dim>::integrate_velocity(const Vector<double> &frozen)
+  {
+    // omega(x) = int gamma_dot / s between the walls, accumulated from the
+    // wall at rest so that the creeping tail keeps its relative accuracy
+    // (a linear solve for omega at fixed g loses it where g spans hundreds
+    // of decades: the matrix rows scale with 1/g).
+    const auto  &base = fe->base_element(0);
+    std::vector<std::pair<double, unsigned int>> support; // z, base index
+    for (unsigned int j = 0; j < base.n_dofs_per_cell(); ++j)
+      support.emplace_back(base.get_unit_support_points()[j][0], j);
+    std::sort(support.begin(), support.end());
+    const QGauss<1>       piece(4);
+    std::vector<Point<dim>> points;
+    std::vector<double>     weights;
+    for (unsigned int k = 0; k + 1 < support.size(); ++k)
+      for (unsigned int q = 0; q < piece.size(); ++q)
+        {
+          const double length = support[k + 1].first - support[k].first;
+          Point<dim>   p;
+          p[0] = support[k].first + length * piece.point(q)[0];
+          points.push_back(p);
+          weights.push_back(length * piece.weight(q));
+        }
+    const Quadrature<dim> quadrature(points, weights);
+    FEValues<dim> fe_values(*fe, quadrature,
+                            update_values | update_gradients | update_JxW_values);
+    const FEValuesExtractors::Scalar omega(omega_component);
+    const FEValuesExtractors::Scalar h(h_component);
+    std::vector<Tensor<1, dim>>      frozen_grad_omega(points.size());
+    std::vector<double>              frozen_h(points.size()), h_values(points.size());
+
+    std::vector<std::pair<double, typename DoFHandler<dim>::active_cell_iterator>>
+      cells;
+    for (const auto &cell : dof_handler.active_cell_iterators())
+      cells.emplace_back(cell->center()[0], cell);
+    std::sort(cells.begin(), cells.end(),
+              [](const auto &a, const auto &b) { return a.first < b.first; });
+
+    // nodes along the gap (omega dofs) and the integral between neighbours
+    std::vector<types::global_dof_index> nodes;
+    std::vector<double>                  pieces;
+    std::vector<types::global_dof_index> dof_indices(fe->n_dofs_per_cell());
+    for (const auto &c : cells)
+      {
+        const auto &cell = c.second;
+        fe_values.reinit(cell);
+        cell->get_dof_indices(dof_indices);
+        fe_values[omega].get_function_gradients(frozen, frozen_grad_omega);
+        fe_values[h].get_function_values(frozen, frozen_h);
+        fe_values[h].get_function_values(solution, h_values);
+        if (nodes.empty())
+          nodes.push_back(dof_indices[fe->component_to_system_index(
+            omega_component, support[0].second)]);
+        for (unsigned int k = 0; k + 1 < support.size(); ++k)
+          {
+            double sum = 0;
+            for (unsigned int q = k * piece.size(); q < (k + 1) * piece.size(); ++q)
+              // |grad omega| = mu g / s
+              sum += frozen_grad_omega[q].norm() *
+                     std::exp(h_values[q] - frozen_h[q]) * fe_values.JxW(q);
+            pieces.push_back(sum);
+            nodes.push_back(dof_indices[fe->component_to_system_index(
+              omega_component, support[k + 1].second)]);
+          }
+      }
+    const double u_a = wall_velocity(0), u_b = wall_velocity(1);
+    std::vector<double> from_a(nodes.size(), 0.), from_b(nodes.size(), 0.);
+    for (std::size_t n = 1; n < nodes.size(); ++n)
+      from_a[n] = from_a[n - 1] + pieces[n - 1];
+    for (std::size_t n = nodes.size() - 1; n-- > 0;)
+      from_b[n] = from_b[n + 1] + pieces[n];
+    const double total = from_a.back();
+    for (std::size_t n = 0; n < nodes.size(); ++n)
+      solution[nodes[n]] = (u_a * from_b[n] + u_b * from_a[n]) / total;
+  }
+
+  template <int dim>
+  double SteadySolver<dim>::largest_stress_ratio(const Vector<double> &state) const
+  {
+    const QGauss<dim> quadrature(fe->degree + 2);
+    FEValues<dim>     fe_values(*fe, quadrature,
+                            update_values | update_gradients |
+                              update_quadrature_points);
+    const FEValuesExtractors::Scalar omega(omega_component);
+    const FEValuesExtractors::Scalar h(h_component);
+    const unsigned int               n_q = quadrature.size();
+    std::vector<Tensor<1, dim>>      grad_omega(n_q);
+    std::vector<double>              h_values(n_q);
+    double                           mu_max = 0;
+    for (const auto &cell : dof_handler.active_cell_iterators())
+      {
+        fe_values.reinit(cell);
+        fe_values[omega].get_function_gradients(state, grad_omega);
+        fe_values[h].get_function_values(state, h_values);
+        for (unsigned int q = 0; q < n_q; ++q)
+          mu_max = std::max(mu_max,
+                            radial_weight(fe_values.quadrature_point(q)) *
+                              grad_omega[q].norm() * std::exp(-h_values[q]));
+      }
+    return mu_max;
+  }
+
+  template <int dim>
+  bool SteadySolver<dim>::shoot_stress_level(unsigned int &evaluations)
+  {
+    evaluations = 0;
+    // In 1D the stress is statically determinate: the momentum equation
+    // says s^3 P mu = const (axisymmetric; P mu = const in plane shear), so
+    // mu = mu_w m(x) with a known shape m (max 1) and one unknown level,
+    // the largest stress ratio mu_w. For a given mu_w the fluidity equation
+    // is linear in g, and the wall-speed difference follows from
+    // gamma_dot = mu g. mu_w is found by a secant iteration on
+    // ln(speed difference), in y = ln(mu_w - mu_s) (Jop law: the logit of
+    // mu_w between mu_s and the cap below mu_2), where the speed is a
+    // smooth power of mu_w - mu_s (~3 in creep, ~1 in flow). This replaces
+    // the continuation, which has to find the same level by Newton: with
+    // v ~ (mu_w - mu_s)^3 in creep, Newton approaches it slowly.
+    if (dim != 1 || params.boundary.fluidity_condition !=
+                      BoundaryParameters::FluidityCondition::zero_flux)
+      return false;
+    const Rheology &rh     = params.rheology;
+    const double    target = std::abs(wall_velocity(0) - wall_velocity(1));
+    if (!(target > 0))
+      return false;
+
+    // The shape: omega at the uniform g of the initial guess.
+    if (!solve_velocity_at_fixed_fluidity())
+      return false;
+    Vector<double> shape  = solution;
+    const double   mu_max = largest_stress_ratio(shape);
+    if (!(mu_max > 0) || !std::isfinite(mu_max))
+      return false;
+    for (unsigned int i = 0; i < shape.size(); ++i)
+      if (!is_h_dof[i])
+        shape[i] /= mu_max;
+
+    const bool   jop    = rh.law == Rheology::Law::jop;
+    const double mu_top = rh.mu_2 - rh.jop_cap * (rh.mu_2 - rh.mu_s);
+    auto         stress_ratio = [&](const double y) {
+      if (!jop)
+        return rh.mu_s + std::exp(y);
+      return rh.mu_s + (mu_top - rh.mu_s) / (1. + std::exp(-y));
+    };
+    // First fluidity: the WKB decay g ~ g_loc(mu_w) exp(-int dx / xi(mu))
+    // away from the wall of largest stress (mu = mu_w P_w s_w^2 / (P s^2)),
+    // so that the relative corrections only have to refine a creeping tail
+    // that can span hundreds of e-foldings (gap of 200 d: ln g from 3 to
+    // -233).
+    std::vector<std::pair<double, types::global_dof_index>> nodes;
+    {
+      std::map<types::global_dof_index, Point<dim>> points;
+      DoFTools::map_dofs_to_support_points(MappingQ1<dim>(), dof_handler,
+                                           points);
+      for (const auto &p : points)
+        if (is_h_dof[p.first])
+          nodes.emplace_back(p.second[0], p.first);
+      std::sort(nodes.begin(), nodes.end());
+    }
+    auto load = [&](const double x) {
+      Point<dim> p;
+      p[0] = x;
+      return pressure(p) * radial_weight(p) * radial_weight(p);
+    };
+    double load_min = std::numeric_limits<double>::infinity();
+    std::size_t source = 0;
+    for (std::size_t n = 0; n < nodes.size(); ++n)
+      if (load(nodes[n].first) < load_min)
+        {
+          load_min = load(nodes[n].first);
+          source   = n;
+        }
+    auto wkb_fluidity = [&](const double mu_w) {
+      Point<dim> p_source;
+      p_source[0] = nodes[source].first;
+      const double h_source =
+        std::log(std::max(rh.local_fluidity(mu_w, pressure(p_source)).value,
+                          1e-300));
+      std::vector<double> decay(nodes.size(), 0.);
+      auto rate = [&](const std::size_t n) {
+        return std::sqrt(
+          rh.inverse_xi_squared(mu_w * load_min / load(nodes[n].first)).value);
+      };
+      for (std::size_t n = source + 1; n < nodes.size(); ++n)
+        decay[n] = decay[n - 1] + 0.5 * (rate(n) + rate(n - 1)) *
+                                    (nodes[n].first - nodes[n - 1].first);
+      for (std::size_t n = source; n-- > 0;)
+        decay[n] = decay[n + 1] + 0.5 * (rate(n) + rate(n + 1)) *
+                                    (nodes[n + 1].first - nodes[n].first);
+      for (std::size_t n = 0; n < nodes.size(); ++n)
+        solution[nodes[n].second] = h_source - decay[n];
+    };
+
+    Vector<double> frozen = shape;
+    bool           first  = true;
+    auto           mismatch = [&](const double y) {
+      const double mu_w = stress_ratio(y);
+      for (unsigned int i = 0; i < frozen.size(); ++i)
+        if (!is_h_dof[i])
+          frozen[i] = mu_w * shape[i];
+      if (first)
+        wkb_fluidity(mu_w);
+      first = false;
+      ++evaluations;
+      solve_fluidity_at_frozen_stress(frozen, 8, 1e-4);
+      return std::log(implied_speed_difference(frozen) / target);
+    };
+
+    // Start 0.05 above mu_s; first slope guess 2 (between creep and flow).
+    double y0 = jop ? std::log(0.05 / (mu_top - rh.mu_s - 0.05)) : std::log(0.05);
+    double f0 = mismatch(y0);
+    double y1 = y0 - f0 / 2., f1 = 0;
+    bool   converged = !std::isfinite(f0) ? false : std::abs(f0) < 1e-3;
+    if (converged)
+      y1 = y0, f1 = f0;
+    for (unsigned int k = 0; k < 15 && !converged && std::isfinite(f0); ++k)
+      {
+        f1 = mismatch(y1);
+        if (!std::isfinite(f1))
+          break;
+        if (params.solver.verbose)
+          std::cout << "  stress level: mu_w = " << std::setprecision(8)
+                    << stress_ratio(y1) << ", ln(speed / target) = "
+                    << std::setprecision(3) << f1 << std::endl;
+        if (std::abs(f1) < 1e-3)
+          {
+            converged = true;
+            break;
+          }
+        double slope = (f1 - f0) / (y1 - y0);
+        // the speed grows with the stress level: keep the slope positive
+        // and the step bounded
+        if (!(slope > 0.2))
+          slope = 0.2;
+        y0 = y1;
+        f0 = f1;
+        y1 = y1 - std::clamp(f1 / slope, -5., 5.);
+      }
+    if (!converged)
+      return false;
+    // The tail of g to relative accuracy, then omega consistent with g.
+    solve_fluidity_at_frozen_stress(frozen, 8, 1e-4);
+    integrate_velocity(frozen);
+    return finite(solution);
   }
 
   template <int dim>
@@ -850,6 +1151,24 @@ namespace granulo::fem
           std::abs(std::log(velocity_factor / speed_before));
         const bool skip_stage = prediction_rejected && amplitude_step &&
                                 unpredicted_norm > 100 * tolerance;
+        // Maximum iterations bounds the Newton iterations of all stages.
+        const unsigned int remaining =
+          params.solver.max_iterations > total.iterations ?
+            params.solver.max_iterations - total.iterations :
+            0;
+        if (remaining == 0)
+          {
+            total.failure_reason =
+              not_converged("Newton", "iterations (all continuation stages)",
+                            params.solver.tolerance,
+                            params.solver.max_iterations,
+                            total.residual_history.empty() ?
+                              std::numeric_limits<double>::infinity() :
+                              total.residual_history.back());
+            params.rheology.A = A_target;
+            velocity_factor   = 1.;
+            return total;
+          }
         SolveReport stage;
         if (skip_stage)
           stage.failure_reason = "the fluidity predictor raised the residual";
@@ -857,9 +1176,11 @@ namespace granulo::fem
           // A long final step gets a stage's budget only: failing fast and
           // shortening it is cheaper than a full budget spent far from the
           // solution.
-          stage = newton_iterations(tolerance, final && t_next - t <= 0.3 ?
-                                                 params.solver.max_iterations :
-                                                 30,
+          stage = newton_iterations(tolerance,
+                                    std::min(remaining,
+                                             final && t_next - t <= 0.3 ?
+                                               params.solver.max_iterations :
+                                               30u),
                                     true);
         append_stage(total, stage);
         if (stage.converged)
@@ -893,8 +1214,7 @@ namespace granulo::fem
         // scale_speeds rescaled last_converged once more: undo by restoring.
         solution = last_converged;
         dt *= 0.5;
-        if (first || dt < 1e-3 ||
-            total.iterations > 50 * params.solver.max_iterations)
+        if (first || dt < 1e-3)
           {
             total.failure_reason =
               stage.failure_reason + " (continuation stalled at A = " +
@@ -1027,13 +1347,47 @@ namespace granulo::fem
   {
     Timer timer;
     linear_solves = 0;
-    SolveReport report;
+    SolveReport          report;
+    const Vector<double> plain_guess = solution;
+    unsigned int         evaluations = 0;
+    const bool           shot =
+      nonlocal() && params.solver.shooting && shoot_stress_level(evaluations);
+    if (!shot)
+      solution = plain_guess;
     if (!nonlocal())
       report = solve_local();
     else if (params.solver.method == NonlinearSolverParameters::Method::picard)
       report = solve_picard();
+    else if (shot)
+      {
+        // From the shot state Newton needs 2-8 iterations; a stage's budget,
+        // then the continuation from the plain initial guess.
+        report = newton_iterations(params.solver.tolerance,
+                                   std::min(params.solver.max_iterations, 30u),
+                                   true);
+        if (!report.converged &&
+            report.iterations < params.solver.max_iterations)
+          {
+            if (params.solver.verbose)
+              std::cout << "  Newton from the shooting state failed ("
+                        << report.failure_reason
+                        << "); continuation from the initial guess" << std::endl;
+            solution = plain_guess;
+            // the iterations spent count against Maximum iterations
+            const unsigned int max_iterations = params.solver.max_iterations;
+            params.solver.max_iterations -= report.iterations;
+            const SolveReport fallback = solve_nonlocal_newton();
+            params.solver.max_iterations = max_iterations;
+            append_stage(report, fallback);
+            report.converged           = fallback.converged;
+            report.failure_reason      = fallback.failure_reason;
+            report.continuation_stages = fallback.continuation_stages;
+          }
+      }
     else
       report = solve_nonlocal_newton();
+    report.from_shooting        = shot;
+    report.shooting_evaluations = evaluations;
     if (report.converged && hit_jop_cap)
       {
         report.converged = false;

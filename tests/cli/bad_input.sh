@@ -35,7 +35,7 @@ expect_error "mu_2 <= mu_s" "Rheology/mu_2" solve "$base" --set "Rheology/mu_2=0
 expect_error "d <= 0" "Material/Grain diameter" solve "$base" --set "Material/Grain diameter=0" --set Output/Directory=out
 expect_error "unreadable file" "missing.prm" solve missing.prm
 expect_error "unknown override" "Nope" solve "$base" --set "Geometry/Nope=1" --set Output/Directory=out
-expect_error "not converged" "did not reach" solve "$base" --set "Nonlinear solver/Maximum iterations=2" --set "Rheology/Nonlocal amplitude=5" --set Output/Directory=out
+expect_error "not converged" "did not reach" solve "$base" --set "Nonlinear solver/Maximum iterations=1" --set Output/Directory=out
 
 echo "$((8 - failures)) passed, $failures failed"
 [ $failures -eq 0 ]

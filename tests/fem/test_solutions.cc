@@ -161,14 +161,18 @@ namespace
     std::vector<std::string> overrides;
     double                   velocity_tolerance; // about 3x the measured error
     double                   mu_w_tolerance;
-    /// About 1.5x the measured Newton iterations: guards the continuation
-    /// and its fluidity predictor against regressions.
+    /// About 1.5x the measured Newton iterations (at least 2 more): guards
+    /// the stress-level shooting, the continuation and its fluidity
+    /// predictor against regressions.
     unsigned int             iteration_budget;
+    /// false: the continuation from the uniform initial guess (the 2D
+    /// path, and the fallback of the shooting).
+    bool                     shooting = true;
   };
 
   std::ostream &operator<<(std::ostream &out, const ReferenceCase &c)
   {
-    return out << c.name;
+    return out << c.name << (c.shooting ? "" : "-continuation");
   }
 
   class NonlocalCouette : public ::testing::TestWithParam<ReferenceCase>
@@ -184,11 +188,15 @@ TEST_P(NonlocalCouette, MatchesIndependentReference)
   const auto     &c   = GetParam();
   const Reference ref = read_reference("validation/couette-1d/reference/" +
                                        c.name + ".csv");
-  auto            p   = read_prm("prm/couette-1d-nonlocal.prm", c.overrides);
+  auto overrides = c.overrides;
+  overrides.push_back(std::string("Nonlinear solver/Stress level shooting=") +
+                      (c.shooting ? "true" : "false"));
+  auto            p = read_prm("prm/couette-1d-nonlocal.prm", overrides);
   SteadySolver<1> solver(p);
   solver.setup();
   const SolveReport report = solver.solve();
   ASSERT_TRUE(report.converged);
+  EXPECT_EQ(report.from_shooting, c.shooting);
   EXPECT_LE(report.iterations, c.iteration_budget);
 
   const double R_in   = ref.meta.at("R_in");
@@ -218,24 +226,38 @@ INSTANTIATE_TEST_SUITE_P(
   HardCases,
   NonlocalCouette,
   ::testing::Values(
-    ReferenceCase{"default", {}, 1e-6, 1e-7, 30},
-    ReferenceCase{"default-jop", {"Rheology/Local law=jop"}, 1.5e-6, 1e-7, 40},
+    // Measured Newton iterations from the shooting state: 2, 2, 2, 8, 2, 3,
+    // 2, 2; with continuation only: 17, 26, 26, 69, 63, 81.
+    ReferenceCase{"default", {}, 1e-6, 1e-7, 4},
+    ReferenceCase{"default-jop", {"Rheology/Local law=jop"}, 1.5e-6, 1e-7, 4},
     ReferenceCase{"creep",
                   {"Boundary conditions/Inner wall angular velocity=1e-5"},
-                  1e-6, 1e-7, 55},
+                  1e-6, 1e-7, 4},
     ReferenceCase{"fast-jop",
                   {"Rheology/Local law=jop",
                    "Boundary conditions/Inner wall angular velocity=400"},
-                  3e-5, 3e-6, 105},
-    ReferenceCase{"wide-gap", {"Geometry/Outer radius=0.46"}, 3e-6, 1e-7, 90},
-    ReferenceCase{"A-0.05", {"Rheology/Nonlocal amplitude=0.05"}, 2e-5, 1e-6, 125},
-    ReferenceCase{"A-5", {"Rheology/Nonlocal amplitude=5"}, 1e-6, 1e-7, 25},
+                  3e-5, 3e-6, 12},
+    ReferenceCase{"wide-gap", {"Geometry/Outer radius=0.46"}, 3e-6, 1e-7, 4},
+    ReferenceCase{"A-0.05", {"Rheology/Nonlocal amplitude=0.05"}, 2e-5, 1e-6, 5},
+    ReferenceCase{"A-5", {"Rheology/Nonlocal amplitude=5"}, 1e-6, 1e-7, 4},
     ReferenceCase{"outer-rotating",
                   {"Boundary conditions/Inner wall angular velocity=0",
                    "Boundary conditions/Outer wall angular velocity=1"},
-                  1e-6, 1e-7, 30}),
+                  1e-6, 1e-7, 4},
+    ReferenceCase{"default", {}, 1e-6, 1e-7, 30, false},
+    ReferenceCase{"creep",
+                  {"Boundary conditions/Inner wall angular velocity=1e-5"},
+                  1e-6, 1e-7, 45, false},
+    ReferenceCase{"fast-jop",
+                  {"Rheology/Local law=jop",
+                   "Boundary conditions/Inner wall angular velocity=400"},
+                  3e-5, 3e-6, 105, false},
+    ReferenceCase{"wide-gap", {"Geometry/Outer radius=0.46"}, 3e-6, 1e-7, 95, false},
+    ReferenceCase{"A-0.05", {"Rheology/Nonlocal amplitude=0.05"}, 2e-5, 1e-6, 125,
+                  false}),
   [](const auto &info) {
-    std::string n = info.param.name;
+    std::string n =
+      info.param.name + (info.param.shooting ? "" : "-continuation");
     for (auto &ch : n)
       if (!std::isalnum(static_cast<unsigned char>(ch)))
         ch = '_';
@@ -303,4 +325,34 @@ TEST(Solutions, PicardReachesTheNewtonSolution)
             << "r = " << a[i].coordinate;
         }
     }
+}
+
+// Plane shear under gravity (pressure varies along the layer, stress ratio
+// ~ 1/P): the shooting state and the continuation reach the same discrete
+// solution, the shooting in a few Newton iterations.
+TEST(Solutions, ShootingAndContinuationAgreeInPlaneShearUnderGravity)
+{
+  auto shot_parameters = read_prm("prm/plane-shear-gravity.prm");
+  auto continued_parameters =
+    read_prm("prm/plane-shear-gravity.prm",
+             {"Nonlinear solver/Stress level shooting=false"});
+  SteadySolver<1> shot(shot_parameters), continued(continued_parameters);
+  shot.setup();
+  continued.setup();
+  const SolveReport report = shot.solve();
+  ASSERT_TRUE(report.converged);
+  EXPECT_TRUE(report.from_shooting);
+  EXPECT_LE(report.iterations, 5u); // measured 3
+  const SolveReport reference = continued.solve();
+  ASSERT_TRUE(reference.converged);
+  EXPECT_FALSE(reference.from_shooting);
+  const auto a = shot.profile(), b = continued.profile();
+  ASSERT_EQ(a.size(), b.size());
+  const double v_top = std::abs(a.back().velocity);
+  for (std::size_t i = 0; i < a.size(); ++i)
+    if (std::abs(b[i].velocity) > 1e-10 * v_top)
+      {
+        EXPECT_NEAR(a[i].velocity / b[i].velocity, 1., 1e-8)
+          << "y = " << a[i].coordinate;
+      }
 }

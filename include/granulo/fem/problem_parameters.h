@@ -113,6 +113,8 @@ namespace granulo::fem
     unsigned int max_iterations = 200;
     bool         line_search    = true;
     bool         verbose        = true;
+    /// 1D non-local model: start from the stress-level shooting state.
+    bool         shooting       = true;
 
     static void declare_parameters(dealii::ParameterHandler &prm);
     void parse_parameters(dealii::ParameterHandler &prm,

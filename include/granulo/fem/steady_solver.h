@@ -50,6 +50,10 @@ namespace granulo::fem
     double              wall_time_s = 0;
     /// Sparse LU factorisations, all stages and predictors included.
     unsigned int        linear_solves = 0;
+    /// Whether the iteration started from the stress-level shooting state,
+    /// and how many wall-speed evaluations the shooting took.
+    bool                from_shooting         = false;
+    unsigned int        shooting_evaluations  = 0;
   };
 
   /// Steady solver for omega (or v_x) and, in the non-local model, the
@@ -159,6 +163,30 @@ namespace granulo::fem
     /// already below @p tolerance). @p start_norm: the scaled residual
     /// before the prediction.
     bool predict_fluidity(double tolerance, double &start_norm);
+    /// g from the fluidity equation with mu frozen at its value in
+    /// @p frozen (omega and h of another state): relative corrections of g,
+    /// at most @p max_corrections, until ln g changes by less than 1e-2.
+    /// Returns the number of corrections.
+    unsigned int solve_fluidity_at_frozen_stress(const dealii::Vector<double> &frozen,
+                                                 unsigned int max_corrections,
+                                                 double       smallest_factor);
+    /// omega from the momentum equation at the current g (linear: one
+    /// exact solve, no line search).
+    bool solve_velocity_at_fixed_fluidity();
+    /// 1D: the wall-speed difference int mu g / s dx that the stress ratio
+    /// of @p frozen and the current g imply (gamma_dot = mu g).
+    double implied_speed_difference(const dealii::Vector<double> &frozen) const;
+    /// 1D: omega from gamma_dot = mu g, with mu from @p frozen and the
+    /// current g, integrated from the wall at rest and scaled to the wall
+    /// speeds.
+    void integrate_velocity(const dealii::Vector<double> &frozen);
+    /// Largest stress ratio s |grad omega| / g of @p state over the
+    /// quadrature points.
+    double largest_stress_ratio(const dealii::Vector<double> &state) const;
+    /// 1D initial state by shooting on the stress level (see the .cc).
+    /// False if it does not apply or does not converge; @p evaluations:
+    /// wall-speed evaluations spent.
+    bool shoot_stress_level(unsigned int &evaluations);
     SolveReport solve_nonlocal_newton();
     /// Newton iterations to @p tolerance. With @p give_up_when_stalled, a
     /// continuation stage stops as soon as the line search has cut the
