@@ -20,6 +20,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 find_package(nlohmann_json 3 REQUIRED)
 find_package(OpenMP REQUIRED)
+find_package(LAPACK REQUIRED)
 
 # Apply deal.II's compile flags, include paths and libraries to a target,
 # in the configuration matching CMAKE_BUILD_TYPE.

@@ -16,10 +16,12 @@
 #include <deal.II/numerics/data_out.h>
 #include <deal.II/numerics/vector_tools.h>
 
+#include <granulo/fem/banded_lu.h>
 #include <granulo/fem/steady_solver.h>
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <fstream>
 #include <iomanip>
 #include <iostream>
@@ -29,6 +31,7 @@
 namespace granulo::fem
 {
   using namespace dealii;
+
 
   namespace
   {
@@ -238,6 +241,9 @@ namespace granulo::fem
     DoFTools::make_sparsity_pattern(dof_handler, dsp);
     sparsity_pattern.copy_from(dsp);
     system_matrix.reinit(sparsity_pattern);
+    // 1D: the cell-wise numbering gives a narrow band (about two cells'
+    // unknowns), where a banded LU is several times cheaper than UMFPACK.
+    banded = sparsity_pattern.bandwidth() <= 64;
     solution.reinit(dof_handler.n_dofs());
     residual.reinit(dof_handler.n_dofs());
     jacobian_diagonal.reinit(dof_handler.n_dofs());
@@ -607,6 +613,16 @@ namespace granulo::fem
   SteadySolver<dim>::solve_linearised(const AffineConstraints<double> &constraints,
                                       Vector<double>                  &delta)
   {
+    if (banded)
+      {
+        BandedLU lu;
+        if (!lu.factorize(system_matrix))
+          return false; // singular
+        ++linear_solves;
+        lu.solve(delta, residual);
+        constraints.distribute(delta);
+        return true;
+      }
     SparseDirectUMFPACK direct;
     try
       {
@@ -1010,43 +1026,42 @@ namespace granulo::fem
           frozen[i] = mu_w * shape[i];
       if (first)
         wkb_fluidity(mu_w);
+      // From the WKB guess the fluidity needs a few relative corrections;
+      // later levels start from the previous fluidity, and one correction
+      // is enough for the wall speed, which is set near the wall (the tail
+      // is completed at the end).
+      const unsigned int corrections =
+        solve_fluidity_at_frozen_stress(frozen, first ? 8 : 1, 1e-4);
       first = false;
       ++evaluations;
-      solve_fluidity_at_frozen_stress(frozen, 8, 1e-4);
-      return std::log(implied_speed_difference(frozen) / target);
+      const double f = std::log(implied_speed_difference(frozen) / target);
+      if (params.solver.verbose)
+        std::cout << "  stress level: mu_w = " << std::setprecision(8) << mu_w
+                  << ", ln(speed / target) = " << std::setprecision(3) << f
+                  << " (" << corrections << " fluidity solves)" << std::endl;
+      return f;
     };
 
-    // Start 0.05 above mu_s; first slope guess 2 (between creep and flow).
-    double y0 = jop ? std::log(0.05 / (mu_top - rh.mu_s - 0.05)) : std::log(0.05);
-    double f0 = mismatch(y0);
-    double y1 = y0 - f0 / 2., f1 = 0;
-    bool   converged = !std::isfinite(f0) ? false : std::abs(f0) < 1e-3;
-    if (converged)
-      y1 = y0, f1 = f0;
-    for (unsigned int k = 0; k < 15 && !converged && std::isfinite(f0); ++k)
+    // Secant on f(y) = ln(speed / target), from 0.05 above mu_s with a
+    // first slope guess of 2 (between creep, 3, and flow, 1). The speed
+    // grows with the stress level: the slope is kept positive and the step
+    // bounded.
+    double y = jop ? std::log(0.05 / (mu_top - rh.mu_s - 0.05)) : std::log(0.05);
+    double f = mismatch(y);
+    double y_old = 0., f_old = 0.;
+    for (unsigned int k = 0; std::isfinite(f) && std::abs(f) >= 1e-3; ++k)
       {
-        f1 = mismatch(y1);
-        if (!std::isfinite(f1))
-          break;
-        if (params.solver.verbose)
-          std::cout << "  stress level: mu_w = " << std::setprecision(8)
-                    << stress_ratio(y1) << ", ln(speed / target) = "
-                    << std::setprecision(3) << f1 << std::endl;
-        if (std::abs(f1) < 1e-3)
-          {
-            converged = true;
-            break;
-          }
-        double slope = (f1 - f0) / (y1 - y0);
-        // the speed grows with the stress level: keep the slope positive
-        // and the step bounded
+        if (k == 15)
+          return false;
+        double slope = k == 0 ? 2. : (f - f_old) / (y - y_old);
         if (!(slope > 0.2))
           slope = 0.2;
-        y0 = y1;
-        f0 = f1;
-        y1 = y1 - std::clamp(f1 / slope, -5., 5.);
+        y_old = y;
+        f_old = f;
+        y -= std::clamp(f / slope, -5., 5.);
+        f = mismatch(y);
       }
-    if (!converged)
+    if (!std::isfinite(f))
       return false;
     // The tail of g to relative accuracy, then omega consistent with g.
     solve_fluidity_at_frozen_stress(frozen, 8, 1e-4);

@@ -225,6 +225,8 @@ namespace granulo::fem
     /// Sparse LU factorisations so far (Newton steps, Picard half steps,
     /// predictor solves): the cost measure of the nonlinear methods.
     unsigned int                 linear_solves  = 0;
+    /// Linear solves by banded LU (narrow band: 1D) instead of UMFPACK.
+    bool                         banded         = false;
   };
 } // namespace granulo::fem
 
