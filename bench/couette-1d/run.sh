@@ -31,18 +31,34 @@ for degree in 1 2 3 4; do
 done
 
 echo
-printf "%-8s %-8s %-10s %-13s %-10s %-12s\n" case method iterations linear_solves solve_s final_residual
+# Newton vs Picard to a scaled residual of 1e-10 (issue 2), each from the
+# stress-level shooting state (the default) and from the plain uniform
+# initial guess (Newton then uses its continuation). The baseline of the
+# ratio is Picard from the plain initial guess.
+printf "%-8s %-8s %-11s %-10s %-13s %-10s %-12s\n" case method start iterations linear_solves solve_s final_residual
 for case in default creep; do
   speed=1
   [ $case = creep ] && speed=1e-5
   for method in newton picard; do
-    out="$work/$case-$method"
-    "$granulo" solve "$prm" --set "Nonlinear solver/Method=$method" \
-      --set "Boundary conditions/Inner wall angular velocity=$speed" \
-      --set "Nonlinear solver/Maximum iterations=20000" \
-      --set "Nonlinear solver/Verbose=false" --set "Output/Directory=$out" > /dev/null
-    printf "%-8s %-8s %-10s %-13s %-10.4f %-12s\n" "$case" "$method" "$(field "$out" newton_iterations)" \
-      "$(field "$out" linear_solves)" "$(field "$out" wall_time_s)" \
-      "$(/usr/bin/python3 -c "import json; print('%.2e' % json.load(open('$out/summary.json'))['residual_history'][-1])")"
+    for start in shooting plain; do
+      out="$work/$case-$method-$start"
+      shooting=true
+      [ $start = plain ] && shooting=false
+      "$granulo" solve "$prm" --set "Nonlinear solver/Method=$method" \
+        --set "Nonlinear solver/Stress level shooting=$shooting" \
+        --set "Nonlinear solver/Tolerance=1e-10" \
+        --set "Boundary conditions/Inner wall angular velocity=$speed" \
+        --set "Nonlinear solver/Maximum iterations=20000" \
+        --set "Nonlinear solver/Verbose=false" --set "Output/Directory=$out" > /dev/null
+      printf "%-8s %-8s %-11s %-10s %-13s %-10.4f %-12s\n" "$case" "$method" "$start" \
+        "$(field "$out" newton_iterations)" "$(field "$out" linear_solves)" \
+        "$(field "$out" wall_time_s)" \
+        "$(/usr/bin/python3 -c "import json; print('%.2e' % json.load(open('$out/summary.json'))['residual_history'][-1])")"
+    done
   done
+  t() { field "$work/$case-$1" wall_time_s; }
+  /usr/bin/python3 -c "
+n, np, p, ps = $(t newton-shooting), $(t newton-plain), $(t picard-plain), $(t picard-shooting)
+print('$case: Newton %.1fx faster than the Picard baseline (Picard from the plain guess);'
+      ' from a common start: %.1fx (both shooting), %.1fx (both plain)' % (p / n, ps / n, p / np))"
 done

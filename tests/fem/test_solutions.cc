@@ -226,8 +226,9 @@ INSTANTIATE_TEST_SUITE_P(
   HardCases,
   NonlocalCouette,
   ::testing::Values(
-    // Measured Newton iterations from the shooting state: 2, 2, 2, 8, 2, 3,
-    // 2, 2; with continuation only: 17, 26, 26, 69, 63, 81.
+    // Measured Newton iterations from the shooting state: 2, 2, 3, 8, 2, 3,
+    // 2, 2; with continuation only: 17, 26, 69, 63, 123 (A = 0.05: 81 to
+    // 123 with round-off differences of the linear solver).
     ReferenceCase{"default", {}, 1e-6, 1e-7, 4},
     ReferenceCase{"default-jop", {"Rheology/Local law=jop"}, 1.5e-6, 1e-7, 4},
     ReferenceCase{"creep",
@@ -253,7 +254,7 @@ INSTANTIATE_TEST_SUITE_P(
                    "Boundary conditions/Inner wall angular velocity=400"},
                   3e-5, 3e-6, 105, false},
     ReferenceCase{"wide-gap", {"Geometry/Outer radius=0.46"}, 3e-6, 1e-7, 95, false},
-    ReferenceCase{"A-0.05", {"Rheology/Nonlocal amplitude=0.05"}, 2e-5, 1e-6, 125,
+    ReferenceCase{"A-0.05", {"Rheology/Nonlocal amplitude=0.05"}, 2e-5, 1e-6, 185,
                   false}),
   [](const auto &info) {
     std::string n =
