@@ -794,33 +794,41 @@ namespace granulo::fem
   }
 
   template <int dim>
-  double
-  SteadySolver<dim>::implied_speed_difference(const Vector<double> &frozen) const
+  std::vector<typename SteadySolver<dim>::QuadraturePointState>
+  SteadySolver<dim>::quadrature_point_states(const Vector<double> &state) const
   {
     const QGauss<dim> quadrature(fe->degree + 2);
     FEValues<dim>     fe_values(*fe, quadrature,
                             update_values | update_gradients |
-                              update_JxW_values);
+                              update_quadrature_points | update_JxW_values);
     const FEValuesExtractors::Scalar omega(omega_component);
     const FEValuesExtractors::Scalar h(h_component);
     const unsigned int               n_q = quadrature.size();
-    std::vector<Tensor<1, dim>>      frozen_grad_omega(n_q);
-    std::vector<double>              frozen_h(n_q), h_values(n_q);
-    double                           sum = 0;
+    std::vector<Tensor<1, dim>>      grad_omega(n_q);
+    std::vector<double>              state_h(n_q), h_values(n_q);
+    std::vector<QuadraturePointState> states;
     for (const auto &cell : dof_handler.active_cell_iterators())
       {
         fe_values.reinit(cell);
-        fe_values[omega].get_function_gradients(frozen, frozen_grad_omega);
-        fe_values[h].get_function_values(frozen, frozen_h);
+        fe_values[omega].get_function_gradients(state, grad_omega);
+        fe_values[h].get_function_values(state, state_h);
         fe_values[h].get_function_values(solution, h_values);
         for (unsigned int q = 0; q < n_q; ++q)
-          {
-            // mu g / s = |grad omega_frozen| g / g_frozen
-            sum += frozen_grad_omega[q].norm() *
-                   std::exp(h_values[q] - frozen_h[q]) *
-                   fe_values.JxW(q);
-          }
+          states.push_back({radial_weight(fe_values.quadrature_point(q)),
+                            grad_omega[q].norm(), state_h[q], h_values[q],
+                            fe_values.JxW(q)});
       }
+    return states;
+  }
+
+  template <int dim>
+  double
+  SteadySolver<dim>::implied_speed_difference(const Vector<double> &frozen) const
+  {
+    double sum = 0;
+    for (const auto &q : quadrature_point_states(frozen))
+      // mu g / s = |grad omega_frozen| g / g_frozen
+      sum += q.grad_omega_norm * std::exp(q.h_solution - q.h_state) * q.JxW;
     return sum;
   }
 
@@ -904,26 +912,9 @@ namespace granulo::fem
   template <int dim>
   double SteadySolver<dim>::largest_stress_ratio(const Vector<double> &state) const
   {
-    const QGauss<dim> quadrature(fe->degree + 2);
-    FEValues<dim>     fe_values(*fe, quadrature,
-                            update_values | update_gradients |
-                              update_quadrature_points);
-    const FEValuesExtractors::Scalar omega(omega_component);
-    const FEValuesExtractors::Scalar h(h_component);
-    const unsigned int               n_q = quadrature.size();
-    std::vector<Tensor<1, dim>>      grad_omega(n_q);
-    std::vector<double>              h_values(n_q);
-    double                           mu_max = 0;
-    for (const auto &cell : dof_handler.active_cell_iterators())
-      {
-        fe_values.reinit(cell);
-        fe_values[omega].get_function_gradients(state, grad_omega);
-        fe_values[h].get_function_values(state, h_values);
-        for (unsigned int q = 0; q < n_q; ++q)
-          mu_max = std::max(mu_max,
-                            radial_weight(fe_values.quadrature_point(q)) *
-                              grad_omega[q].norm() * std::exp(-h_values[q]));
-      }
+    double mu_max = 0;
+    for (const auto &q : quadrature_point_states(state))
+      mu_max = std::max(mu_max, q.s * q.grad_omega_norm * std::exp(-q.h_state));
     return mu_max;
   }
 

@@ -173,6 +173,14 @@ namespace granulo::fem
     /// omega from the momentum equation at the current g (linear: one
     /// exact solve, no line search).
     bool solve_velocity_at_fixed_fluidity();
+    /// Fields of @p state (and h of the current solution) at a quadrature
+    /// point.
+    struct QuadraturePointState
+    {
+      double s, grad_omega_norm, h_state, h_solution, JxW;
+    };
+    std::vector<QuadraturePointState>
+    quadrature_point_states(const dealii::Vector<double> &state) const;
     /// 1D: the wall-speed difference int mu g / s dx that the stress ratio
     /// of @p frozen and the current g imply (gamma_dot = mu g).
     double implied_speed_difference(const dealii::Vector<double> &frozen) const;
