@@ -223,7 +223,7 @@ namespace granulo::fem
       "statically determinate stress (mu = mu_w x known shape), with the "
       "fluidity that solves the fluidity equation for it and the wall stress "
       "ratio mu_w found by a secant iteration on the wall speed (typically "
-      "3-5 speed evaluations, 10-15 linear solves). If it fails, or is off, "
+      "3-5 speed evaluations, 6-10 linear solves). If it fails, or is off, "
       "Newton uses continuation in A and in the wall speed from the uniform "
       "initial guess. Applies to both methods.");
     prm.leave_subsection();

@@ -1360,6 +1360,7 @@ namespace granulo::fem
       nonlocal() && params.solver.shooting && shoot_stress_level(evaluations);
     if (!shot)
       solution = plain_guess;
+    bool fell_back = false;
     if (!nonlocal())
       report = solve_local();
     else if (params.solver.method == NonlinearSolverParameters::Method::picard)
@@ -1386,13 +1387,14 @@ namespace granulo::fem
             params.solver.max_iterations = max_iterations;
             append_stage(report, fallback);
             report.converged           = fallback.converged;
+            fell_back                  = true;
             report.failure_reason      = fallback.failure_reason;
             report.continuation_stages = fallback.continuation_stages;
           }
       }
     else
       report = solve_nonlocal_newton();
-    report.from_shooting        = shot;
+    report.from_shooting        = shot && !fell_back;
     report.shooting_evaluations = evaluations;
     if (report.converged && hit_jop_cap)
       {

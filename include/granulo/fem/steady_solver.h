@@ -50,7 +50,9 @@ namespace granulo::fem
     double              wall_time_s = 0;
     /// Sparse LU factorisations, all stages and predictors included.
     unsigned int        linear_solves = 0;
-    /// Whether the iteration started from the stress-level shooting state,
+    /// Whether the converged iteration started from the stress-level
+    /// shooting state (false if Newton from it failed and the continuation
+    /// took over),
     /// and how many wall-speed evaluations the shooting took.
     bool                from_shooting         = false;
     unsigned int        shooting_evaluations  = 0;
