@@ -2,9 +2,12 @@
 # Error against the independent reference vs DoFs vs time for the default
 # non-local Couette case (mesh grading of the example), degrees 1-4, and
 # Newton vs Picard on the default and the creep (1e-5 rad/s) cases.
-#   bench/couette-1d/run.sh [build/bin/granulo]
+#   bench/couette-1d/run.sh [build/bin/granulo [convergence.png]]
+# The residual histories of the Newton / Picard runs are plotted into the
+# second argument (default convergence.png in the current directory).
 set -eu
 granulo=${1:-build/bin/granulo}
+png=${2:-convergence.png}
 here=$(cd "$(dirname "$0")/../.." && pwd)
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
@@ -62,3 +65,6 @@ n, np, p, ps = $(t newton-shooting), $(t newton-plain), $(t picard-plain), $(t p
 print('$case: Newton %.1fx faster than the Picard baseline (Picard from the plain guess);'
       ' from a common start: %.1fx (both shooting), %.1fx (both plain)' % (p / n, ps / n, p / np))"
 done
+
+/usr/bin/python3 "$here/bench/couette-1d/plot_convergence.py" "$png" \
+  "$work"/default-*-* "$work"/creep-*-*
