@@ -198,6 +198,10 @@ TEST_P(NonlocalCouette, MatchesIndependentReference)
   ASSERT_TRUE(report.converged);
   EXPECT_EQ(report.from_shooting, c.shooting);
   EXPECT_LE(report.iterations, c.iteration_budget);
+  if (c.shooting)
+    {
+      EXPECT_LE(report.shooting_evaluations, 12u); // measured 4-8
+    }
 
   const double R_in   = ref.meta.at("R_in");
   const double v_wall = std::max(std::abs(R_in * ref.meta.at("Omega_in")),
@@ -356,4 +360,22 @@ TEST(Solutions, ShootingAndContinuationAgreeInPlaneShearUnderGravity)
         EXPECT_NEAR(a[i].velocity / b[i].velocity, 1., 1e-8)
           << "y = " << a[i].coordinate;
       }
+}
+
+// Maximum iterations bounds the Newton iterations of all continuation
+// stages together (the creep case needs 26 with continuation only).
+TEST(Solutions, MaximumIterationsBoundsAllContinuationStages)
+{
+  auto p = read_prm("prm/couette-1d-nonlocal.prm",
+                    {"Boundary conditions/Inner wall angular velocity=1e-5",
+                     "Nonlinear solver/Stress level shooting=false",
+                     "Nonlinear solver/Maximum iterations=12",
+                     "Nonlinear solver/Verbose=false"});
+  SteadySolver<1> solver(p);
+  solver.setup();
+  const SolveReport report = solver.solve();
+  EXPECT_FALSE(report.converged);
+  EXPECT_LE(report.iterations, 12u);
+  EXPECT_NE(report.failure_reason.find("did not reach"), std::string::npos)
+    << report.failure_reason;
 }
