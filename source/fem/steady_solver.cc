@@ -21,7 +21,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdlib>
 #include <fstream>
 #include <iomanip>
 #include <iostream>
@@ -31,7 +30,6 @@
 namespace granulo::fem
 {
   using namespace dealii;
-
 
   namespace
   {
@@ -724,7 +722,7 @@ namespace granulo::fem
     // An accepted prediction takes 2-4 corrections; one that needs more is
     // nearly always discarded, so the work spent on it is capped (wide gap:
     // 265 -> 204 linear solves, same iterations).
-    solve_fluidity_at_frozen_stress(Vector<double>(solution), 6, 1e-4);
+    solve_fluidity_at_frozen_stress(Vector<double>(solution), 6);
     // omega again, at the predicted g: the stress ratio follows.
     if (finite(solution))
       {
@@ -752,8 +750,7 @@ namespace granulo::fem
   template <int dim>
   unsigned int SteadySolver<dim>::solve_fluidity_at_frozen_stress(
     const Vector<double> &frozen,
-    const unsigned int    max_corrections,
-    const double          smallest_factor)
+    const unsigned int    max_corrections)
   {
     const AffineConstraints<double> &constraints =
       frozen_constraints[omega_component];
@@ -770,7 +767,7 @@ namespace granulo::fem
         for (unsigned int i = 0; i < solution.size(); ++i)
           if (is_h_dof[i] && delta[i] != 0)
             {
-              const double dh = std::log(std::max(1. - delta[i], smallest_factor));
+              const double dh = std::log(std::max(1. - delta[i], 1e-4));
               solution[i] += dh;
               change = std::max(change, std::abs(dh));
             }
@@ -1022,7 +1019,7 @@ namespace granulo::fem
       // is enough for the wall speed, which is set near the wall (the tail
       // is completed at the end).
       const unsigned int corrections =
-        solve_fluidity_at_frozen_stress(frozen, first ? 8 : 1, 1e-4);
+        solve_fluidity_at_frozen_stress(frozen, first ? 8 : 1);
       first = false;
       ++evaluations;
       const double f = std::log(implied_speed_difference(frozen) / target);
@@ -1055,7 +1052,7 @@ namespace granulo::fem
     if (!std::isfinite(f))
       return false;
     // The tail of g to relative accuracy, then omega consistent with g.
-    solve_fluidity_at_frozen_stress(frozen, 8, 1e-4);
+    solve_fluidity_at_frozen_stress(frozen, 8);
     integrate_velocity(frozen);
     return finite(solution);
   }

@@ -166,12 +166,12 @@ namespace granulo::fem
     /// before the prediction.
     bool predict_fluidity(double tolerance, double &start_norm);
     /// g from the fluidity equation with mu frozen at its value in
-    /// @p frozen (omega and h of another state): relative corrections of g,
-    /// at most @p max_corrections, until ln g changes by less than 1e-2.
-    /// Returns the number of corrections.
+    /// @p frozen (omega and h of another state): relative corrections of g
+    /// (at most a factor 1e-4 down per correction), at most
+    /// @p max_corrections, until ln g changes by less than 1e-2. Returns
+    /// the number of corrections.
     unsigned int solve_fluidity_at_frozen_stress(const dealii::Vector<double> &frozen,
-                                                 unsigned int max_corrections,
-                                                 double       smallest_factor);
+                                                 unsigned int max_corrections);
     /// omega from the momentum equation at the current g (linear: one
     /// exact solve, no line search).
     bool solve_velocity_at_fixed_fluidity();
