@@ -14,18 +14,6 @@ extern "C"
 
 namespace granulo::fem
 {
-  unsigned int BandedLU::bandwidth(const dealii::SparseMatrix<double> &A)
-  {
-    unsigned int width = 0;
-    for (unsigned int i = 0; i < A.m(); ++i)
-      for (auto entry = A.begin(i); entry != A.end(i); ++entry)
-        {
-          const unsigned int j = entry->column();
-          width = std::max(width, i > j ? i - j : j - i);
-        }
-    return width;
-  }
-
   bool BandedLU::factorize(const dealii::SparseMatrix<double> &A)
   {
     n     = static_cast<int>(A.m());

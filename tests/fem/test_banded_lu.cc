@@ -53,12 +53,6 @@ namespace
   };
 } // namespace
 
-TEST(BandedLU, BandwidthIsTheWidestOffDiagonalOfThePattern)
-{
-  const BandedProblem p(40);
-  EXPECT_EQ(BandedLU::bandwidth(p.A), 5u);
-}
-
 TEST(BandedLU, SolvesBadlyScaledBandedSystems)
 {
   const BandedProblem p(200);

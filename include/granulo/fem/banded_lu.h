@@ -16,9 +16,6 @@ namespace granulo::fem
   class BandedLU
   {
   public:
-    /// Largest of the lower and upper bandwidth of @p A's sparsity pattern.
-    static unsigned int bandwidth(const dealii::SparseMatrix<double> &A);
-
     /// Factorise @p A; false if it is singular.
     bool factorize(const dealii::SparseMatrix<double> &A);
 
