@@ -18,6 +18,7 @@ namespace granulo::dem
     c.declare_parameters = [](dealii::ParameterHandler &prm) { declare_parameters(prm); };
     c.run = [](dealii::ParameterHandler &prm, const std::string &prm_file) {
       const RunParameters         p = parse_parameters(prm, prm_file);
+      check_checkpoint_target(p);
       core::StagedOutputDirectory out(p.output_directory);
       {
         std::ofstream echo(out.file("parameters.prm"));

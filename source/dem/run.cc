@@ -259,6 +259,28 @@ namespace granulo::dem
     return d + ".checkpoint";
   }
 
+  void check_checkpoint_target(const RunParameters &prm)
+  {
+    if (prm.checkpoint_interval == 0 && prm.stop_after_step < 0)
+      return;
+    const std::string path = checkpoint_path(prm);
+    std::error_code   ec;
+    const auto        status = std::filesystem::symlink_status(path, ec);
+    if (ec || status.type() == std::filesystem::file_type::not_found)
+      return;
+    // The checkpoint is renamed over this path: refuse unless it already
+    // is one of granulo's checkpoints.
+    std::uint64_t m = 0;
+    if (status.type() == std::filesystem::file_type::regular)
+      {
+        std::ifstream in(path, std::ios::binary);
+        in.read(reinterpret_cast<char *>(&m), sizeof(m));
+      }
+    if (m != run_magic)
+      throw core::InputError("Checkpoint/File: '" + path +
+                             "' exists and is not a granulo DEM checkpoint; choose another name");
+  }
+
   bool run_dem(const RunParameters &prm, const core::StagedOutputDirectory &out,
                std::ostream &log)
   {

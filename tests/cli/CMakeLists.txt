@@ -9,3 +9,5 @@ add_test(NAME cli.example_couette_local
 add_test(NAME cli.example_plane_shear_gravity
          COMMAND $<TARGET_FILE:granulo> solve ${PROJECT_SOURCE_DIR}/prm/plane-shear-gravity.prm
                  --set Output/Directory=${CMAKE_CURRENT_BINARY_DIR}/plane-shear)
+add_test(NAME cli.output_safety
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/output_safety.sh $<TARGET_FILE:granulo> ${PROJECT_SOURCE_DIR})

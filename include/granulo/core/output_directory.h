@@ -2,15 +2,28 @@
 #define GRANULO_CORE_OUTPUT_DIRECTORY_H
 
 #include <string>
+#include <vector>
 
 namespace granulo::core
 {
-  /// An output directory that appears only when the run succeeds.
+  /// Name of the marker file that makes a folder granulo's own. It lists,
+  /// one per line, every file and folder granulo wrote into it.
+  inline constexpr const char *output_marker_name = ".granulo-output";
+
+  /// An output directory that appears only when the run succeeds, and that
+  /// never costs the user a file.
   ///
-  /// Files are written into a hidden staging directory beside the target;
-  /// commit() replaces the target by it in one rename. If the object is
-  /// destroyed without commit() (error, exception, non-converged solve) the
-  /// staging directory is removed, so no half-written output is left.
+  /// The constructor checks the target before any work is done and throws
+  /// InputError (one line) if replacing it could remove anything granulo did
+  /// not write: an existing file or symbolic link, the current folder, a
+  /// parent of it, the home folder, or a folder without granulo's marker or
+  /// with entries its marker does not list. Files are then written into a
+  /// hidden staging folder beside the target (itself marked, so a run killed
+  /// mid-way leaves a folder that later runs recognise and clear); commit()
+  /// swaps it with the target in one atomic rename (renameat2 with
+  /// RENAME_EXCHANGE), so the previous results stay whole until the new ones
+  /// are in place, and then deletes, from the old results, only the entries
+  /// their marker lists.
   class StagedOutputDirectory
   {
   public:
@@ -23,7 +36,8 @@ namespace granulo::core
     /// Path of a file inside the staging directory.
     std::string file(const std::string &name) const;
 
-    /// Move the staging directory to the target (replacing an older one).
+    /// Move the staging directory to the target (replacing an older one of
+    /// granulo's).
     void commit();
 
     const std::string &target() const { return target_path; }
@@ -33,6 +47,15 @@ namespace granulo::core
     std::string staging_path;
     bool        committed = false;
   };
+
+  /// Throws InputError (naming `entry`) unless `path` may be made or
+  /// replaced as granulo's output folder; see StagedOutputDirectory.
+  void check_replaceable_output_directory(const std::string &path,
+                                          const std::string &entry);
+
+  /// The entries granulo's marker in `folder` lists (relative paths), or
+  /// nothing if the folder has no marker.
+  std::vector<std::string> marked_entries(const std::string &folder);
 } // namespace granulo::core
 
 #endif

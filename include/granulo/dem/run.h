@@ -17,6 +17,10 @@ namespace granulo::dem
 
   /// Checkpoint path used by @p prm.
   std::string checkpoint_path(const RunParameters &prm);
+
+  /// Throws InputError if writing @p prm's checkpoint would replace a file
+  /// that is not one of granulo's checkpoints.
+  void check_checkpoint_target(const RunParameters &prm);
 } // namespace granulo::dem
 
 #endif
