@@ -65,6 +65,27 @@ if(GRANULO_ORDER_STARTUP_LIBRARIES AND UNIX AND NOT APPLE)
   message(STATUS "granulo: ${_n} shared libraries listed first for start-up")
 endif()
 
+# Sanitizers (issue 11): -DGRANULO_SANITIZE=ON builds everything with
+# AddressSanitizer and UndefinedBehaviorSanitizer, every report fatal (so
+# a report fails its test). -DGRANULO_FUZZ=ON (clang++ only) also links the
+# harnesses of tests/fuzz with libFuzzer. deal.II itself is not
+# instrumented; its leaks at exit are not ours (tests run with
+# detect_leaks=0, see tests/CMakeLists.txt).
+option(GRANULO_SANITIZE "Build with -fsanitize=address,undefined" OFF)
+option(GRANULO_FUZZ "Link tests/fuzz with libFuzzer (clang++; implies GRANULO_SANITIZE)" OFF)
+if(GRANULO_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "GRANULO_FUZZ=ON needs clang++ (-DCMAKE_CXX_COMPILER=clang++)")
+  endif()
+  set(GRANULO_SANITIZE ON)
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
+if(GRANULO_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all
+                      -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 # Library dependency order: core <- fem, core <- dem, app uses all.
 add_subdirectory(source/core)
 add_subdirectory(source/fem)

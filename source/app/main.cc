@@ -11,6 +11,7 @@
 #  include <granulo/dem/command.h>
 #endif
 
+#include <csignal>
 #include <iostream>
 #include <string>
 #include <vector>
@@ -29,7 +30,7 @@ namespace
 
   void print_usage(std::ostream &out)
   {
-    out << "usage: granulo COMMAND FILE.prm [--set Section/Entry=value]...\n"
+    out << "usage: granulo COMMAND FILE.prm [--set Section/Entry=value]... [--all-defaults]\n"
            "       granulo --print-parameters COMMAND\n\ncommands:\n";
     for (const auto &c : all_commands())
       out << "  " << c.name << "\t" << c.summary << "\n";
@@ -48,6 +49,10 @@ namespace
 
 int main(int argc, char **argv)
 {
+  // A write past the file-size limit (ulimit -f) would kill the process by
+  // SIGXFSZ before any message; ignored, the write fails with EFBIG and the
+  // writer reports it (core::close_checked), leaving earlier results whole.
+  std::signal(SIGXFSZ, SIG_IGN);
   const std::vector<std::string> args(argv + 1, argv + argc);
   const auto                     commands = all_commands();
 
@@ -80,12 +85,15 @@ int main(int argc, char **argv)
                                         ": missing parameter file");
       const std::string        prm_file = args[1];
       std::vector<std::string> overrides;
+      bool                     all_defaults = false;
       for (std::size_t i = 2; i < args.size(); ++i)
         {
           if (args[i] == "--set" && i + 1 < args.size())
             overrides.push_back(args[++i]);
           else if (args[i].rfind("--set=", 0) == 0)
             overrides.push_back(args[i].substr(6));
+          else if (args[i] == "--all-defaults")
+            all_defaults = true;
           else
             throw granulo::core::InputError("unexpected argument '" +
                                             args[i] + "'");
@@ -93,7 +101,7 @@ int main(int argc, char **argv)
 
       dealii::ParameterHandler prm;
       command->declare_parameters(prm);
-      granulo::core::read_parameters(prm, prm_file, overrides);
+      granulo::core::read_parameters(prm, prm_file, overrides, all_defaults);
       return command->run(prm, prm_file);
     }
   catch (const granulo::core::InputError &e)
@@ -109,7 +117,7 @@ int main(int argc, char **argv)
   catch (const std::exception &e)
     {
       std::cerr << "granulo: error: "
-                << granulo::core::one_line(e.what()) << std::endl;
+                << granulo::core::short_message(e.what()) << std::endl;
       return 1;
     }
 }

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <cstring>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -13,6 +14,7 @@
 
 #include <fcntl.h>
 #include <signal.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 namespace fs = std::filesystem;
@@ -25,6 +27,31 @@ namespace granulo::core
     constexpr const char *staging_header = "granulo staging folder";
 
     std::string quoted(const fs::path &p) { return "'" + p.string() + "'"; }
+
+    /// fsync one file or folder; the system's reason on failure, else "".
+    std::string sync_path(const fs::path &p, const bool folder)
+    {
+      const int fd = ::open(p.c_str(), (folder ? O_RDONLY | O_DIRECTORY : O_RDONLY) | O_CLOEXEC);
+      if (fd < 0)
+        return std::strerror(errno);
+      const bool ok  = ::fsync(fd) == 0 || errno == EINVAL; // EINVAL: cannot be synced
+      const int  err = errno;
+      ::close(fd);
+      return ok ? std::string() : std::strerror(err);
+    }
+
+    /// Before the rename that publishes the results: every file on disk,
+    /// so that a crash after it cannot leave a published but empty file.
+    void sync_tree(const fs::path &folder)
+    {
+      std::error_code ec;
+      for (fs::recursive_directory_iterator it(folder, ec), end; !ec && it != end; it.increment(ec))
+        if (it->is_regular_file() || (it->is_directory() && !it->is_symlink()))
+          if (const auto why = sync_path(it->path(), it->is_directory()); !why.empty())
+            throw OutputError("Output/Directory: cannot write " + quoted(it->path()) + ": " + why);
+      if (const auto why = sync_path(folder, true); !why.empty())
+        throw OutputError("Output/Directory: cannot write " + quoted(folder) + ": " + why);
+    }
 
     /// Relative paths of every entry below `folder` (symbolic links are
     /// listed, not followed), the marker excluded.
@@ -62,10 +89,7 @@ namespace granulo::core
       out << header << '\n';
       for (const auto &e : entries)
         out << e << '\n';
-      out.flush();
-      if (!out)
-        throw InputError("Output/Directory: cannot write " + quoted(marker) +
-                         " (disk full or no permission?)");
+      close_checked(out, marker.string());
     }
 
     /// Is `p` the current folder, one of its parents, the home folder or
@@ -144,6 +168,63 @@ namespace granulo::core
         }
     }
   } // namespace
+
+  OutputError::OutputError(const std::string &message)
+    : std::runtime_error(short_message(message))
+  {}
+
+  void close_checked(std::ofstream &out, const std::string &file)
+  {
+    if (!out.is_open())
+      throw OutputError("cannot create " + quoted(fs::path(file)) + ": " + std::strerror(errno));
+    errno = 0;
+    out.flush();
+    const bool written = static_cast<bool>(out);
+    const int  err     = errno;
+    out.close();
+    if (!written || !out)
+      throw OutputError("cannot write " + quoted(fs::path(file)) + ": " +
+                        (err != 0 ? std::strerror(err) : errno != 0 ? std::strerror(errno) :
+                                                                      "write failed") +
+                        " (disk full or file-size limit?)");
+  }
+
+  void write_file_atomically(const std::string &file, const char *data, const std::size_t size)
+  {
+    const std::string tmp  = file + ".tmp";
+    auto              fail = [&](const std::string &what, const int err) {
+      ::unlink(tmp.c_str());
+      throw OutputError("cannot write " + quoted(fs::path(file)) + ": " + what + ": " + std::strerror(err));
+    };
+    const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+    if (fd < 0)
+      throw OutputError("cannot create " + quoted(fs::path(tmp)) + ": " + std::strerror(errno));
+    for (std::size_t done = 0; done < size;)
+      {
+        const ssize_t n = ::write(fd, data + done, size - done);
+        if (n < 0 && errno == EINTR)
+          continue;
+        if (n <= 0)
+          {
+            const int err = n < 0 ? errno : ENOSPC;
+            ::close(fd);
+            fail("wrote " + std::to_string(done) + " of " + std::to_string(size) + " bytes", err);
+          }
+        done += static_cast<std::size_t>(n);
+      }
+    if (::fsync(fd) != 0)
+      {
+        const int err = errno;
+        ::close(fd);
+        fail("fsync", err);
+      }
+    if (::close(fd) != 0)
+      fail("close", errno);
+    if (::rename(tmp.c_str(), file.c_str()) != 0)
+      fail("rename", errno);
+    const fs::path parent = fs::path(file).parent_path();
+    sync_path(parent.empty() ? fs::path(".") : parent, true); // best effort
+  }
 
   std::vector<std::string> marked_entries(const std::string &folder)
   {
@@ -234,6 +315,7 @@ namespace granulo::core
   void StagedOutputDirectory::commit()
   {
     write_marker(staging_path, results_header, entries_below(staging_path));
+    sync_tree(staging_path);
     std::error_code ec;
     const bool      replace = fs::exists(fs::symlink_status(target_path, ec));
     if (!replace)
@@ -243,6 +325,8 @@ namespace granulo::core
           throw InputError("Output/Directory: cannot move results to " + target_path + ": " +
                            ec.message());
         committed = true;
+        const fs::path parent = fs::path(target_path).parent_path();
+        sync_path(parent.empty() ? fs::path(".") : parent, true); // the rename itself
         return;
       }
 
@@ -276,6 +360,8 @@ namespace granulo::core
                            ec.message());
       }
     committed = true;
+    const fs::path parent = fs::path(target_path).parent_path();
+    sync_path(parent.empty() ? fs::path(".") : parent, true); // the rename itself
     remove_marked(old_path);
   }
 } // namespace granulo::core

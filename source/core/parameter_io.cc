@@ -5,6 +5,7 @@
 #include <granulo/core/parameter_io.h>
 
 #include <fstream>
+#include <iostream>
 #include <sstream>
 
 namespace granulo::core
@@ -33,15 +34,34 @@ namespace granulo::core
         parts.push_back(part);
       return parts;
     }
+
+    /// Does the text set anything (a `set` or `include` line)? Comments,
+    /// blank lines and bare subsection/end lines set nothing.
+    bool sets_anything(const std::string &text)
+    {
+      std::istringstream in(text);
+      std::string        line;
+      while (std::getline(in, line))
+        {
+          std::istringstream words(line.substr(0, line.find('#')));
+          std::string        first;
+          if (words >> first && (first == "set" || first == "include"))
+            return true;
+        }
+      return false;
+    }
   } // namespace
 
-  void read_parameters(dealii::ParameterHandler       &prm,
-                       const std::string              &filename,
-                       const std::vector<std::string> &overrides)
+  void parse_parameter_text(dealii::ParameterHandler &prm,
+                            const std::string        &text,
+                            const std::string        &filename,
+                            const bool                allow_all_defaults)
   {
-    std::ifstream in(filename);
-    if (!in)
-      throw InputError(filename + ": cannot open parameter file");
+    if (!allow_all_defaults && !sets_anything(text))
+      throw InputError(filename + ": " + (text.empty() ? "empty parameter file" :
+                                                         "the parameter file sets no entry") +
+                       "; to run with every default on purpose, pass --all-defaults");
+    std::istringstream in(text);
     try
       {
         prm.parse_input(in, filename);
@@ -50,6 +70,22 @@ namespace granulo::core
       {
         throw InputError(filename + ": " + describe(e));
       }
+  }
+
+  void read_parameters(dealii::ParameterHandler       &prm,
+                       const std::string              &filename,
+                       const std::vector<std::string> &overrides,
+                       const bool                      allow_all_defaults)
+  {
+    std::ifstream in(filename, std::ios::binary);
+    if (!in)
+      throw InputError(filename + ": cannot open parameter file");
+    std::ostringstream text;
+    text << in.rdbuf();
+    if (in.bad())
+      throw InputError(filename + ": cannot read parameter file");
+    // Command-line overrides count as asking for the rest by default.
+    parse_parameter_text(prm, text.str(), filename, allow_all_defaults || !overrides.empty());
     for (const auto &o : overrides)
       apply_override(prm, o);
   }
@@ -92,5 +128,11 @@ namespace granulo::core
   {
     if (!condition)
       throw InputError(filename + ": " + entry + ": " + message);
+  }
+
+  void warn(const std::string &filename, const std::string &entry, const std::string &message)
+  {
+    std::cerr << "granulo: warning: " << short_message(filename + ": " + entry + ": " + message)
+              << std::endl;
   }
 } // namespace granulo::core

@@ -23,6 +23,7 @@ namespace granulo::dem
       {
         std::ofstream echo(out.file("parameters.prm"));
         prm.print_parameters(echo, dealii::ParameterHandler::OutputStyle::ShortPRM);
+        core::close_checked(echo, out.file("parameters.prm"));
       }
       if (!run_dem(p, out, std::cout))
         return 0; // stopped at a checkpoint on request: no final output

@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <sstream>
 
@@ -24,6 +25,19 @@ namespace granulo::dem
       return k == std::string::npos ? s : s.substr(0, k);
     }
 
+    /// A column that holds an integer (id, type) as a double: refuse what
+    /// does not convert exactly (a cast out of range is undefined).
+    template <class Int>
+    bool integral_value(const double v, Int &out)
+    {
+      if (!(v >= static_cast<double>(std::numeric_limits<Int>::min()) &&
+            v <= static_cast<double>(std::numeric_limits<Int>::max()) * 0.5) ||
+          v != std::floor(v))
+        return false;
+      out = static_cast<Int>(v);
+      return true;
+    }
+
     bool blank(const std::string &s)
     {
       return s.find_first_not_of(" \t\r") == std::string::npos;
@@ -34,12 +48,9 @@ namespace granulo::dem
     class DumpLines
     {
     public:
-      DumpLines(const std::string &file, const std::string &kind)
-        : file(file), in(file)
-      {
-        if (!in)
-          fail(file, 0, "cannot open " + kind);
-      }
+      DumpLines(std::istream &in, const std::string &file)
+        : file(file), in(in)
+      {}
 
       /// Skip blank lines up to the next 'ITEM: TIMESTEP'; false at the end.
       bool next_frame()
@@ -64,6 +75,18 @@ namespace granulo::dem
         return line;
       }
 
+      /// The next line as one integer (a timestep or a count).
+      long long next_integer(const char *what)
+      {
+        const std::string l = next(what);
+        std::istringstream ls(l);
+        long long          v = 0;
+        std::string        rest;
+        if (!(ls >> v) || (ls >> rest))
+          error(std::string("expected an integer: ") + what);
+        return v;
+      }
+
       /// The next line, which must start with @p item.
       std::string expect(const std::string &item, const std::string &message)
       {
@@ -80,7 +103,7 @@ namespace granulo::dem
 
     private:
       const std::string file;
-      std::ifstream     in;
+      std::istream     &in;
       std::string       line;
       long              n_line = 0;
     };
@@ -91,6 +114,12 @@ namespace granulo::dem
     std::ifstream in(file);
     if (!in)
       fail(file, 0, "cannot open LAMMPS data file");
+    read_lammps_data(in, file, p, box, frozen_type);
+  }
+
+  void read_lammps_data(std::istream &in, const std::string &file, Particles &p, Box &box,
+                        int frozen_type)
+  {
     std::string line;
     long        n_line = 0;
     long long   n_atoms = -1;
@@ -140,6 +169,10 @@ namespace granulo::dem
                 double             d, rho, x, y, z;
                 if (!(as >> id >> type >> d >> rho >> x >> y >> z))
                   fail(file, n_line, "expected 'id type diameter density x y z' (atom_style sphere)");
+                if (!(d > 0) || !(rho > 0))
+                  fail(file, n_line, "diameter and density must be positive");
+                if (index_of_id.count(id))
+                  fail(file, n_line, "atom id " + std::to_string(id) + " appears twice");
                 const int group = type == frozen_type ? 0 : free_particle;
                 p.add({x, y, z}, d, rho, type, group);
                 p.id.back()     = id;
@@ -190,14 +223,25 @@ namespace granulo::dem
 
   std::vector<DumpFrame> read_lammps_dump(const std::string &file, double density, int frozen_type)
   {
-    DumpLines              lines(file, "LAMMPS dump file");
+    std::ifstream in(file);
+    if (!in)
+      fail(file, 0, "cannot open LAMMPS dump file");
+    return read_lammps_dump(in, file, density, frozen_type);
+  }
+
+  std::vector<DumpFrame> read_lammps_dump(std::istream &in, const std::string &file, double density,
+                                          int frozen_type)
+  {
+    DumpLines              lines(in, file);
     std::vector<DumpFrame> frames;
     while (lines.next_frame())
       {
         DumpFrame f;
-        f.timestep = std::stoll(lines.next("the timestep"));
+        f.timestep = lines.next_integer("the timestep");
         lines.expect("ITEM: NUMBER OF ATOMS", "expected 'ITEM: NUMBER OF ATOMS'");
-        const long long   n      = std::stoll(lines.next("the number of atoms"));
+        const long long   n      = lines.next_integer("the number of atoms");
+        if (n < 0)
+          lines.error("negative number of atoms");
         const std::string bounds = lines.expect("ITEM: BOX BOUNDS", "expected 'ITEM: BOX BOUNDS'");
         {
           std::istringstream bs(bounds.substr(16));
@@ -210,6 +254,8 @@ namespace granulo::dem
               double             a, b;
               if (!(ls >> a >> b))
                 lines.error("expected 'lo hi'");
+              if (!(b > a))
+                lines.error("empty box: hi must exceed lo");
               f.box.lo[k]     = a;
               f.box.length[k] = b - a;
             }
@@ -246,12 +292,17 @@ namespace granulo::dem
             for (auto &x : v)
               if (!(ls >> x))
                 lines.error("expected " + std::to_string(cols.size()) + " columns");
-            const double d     = c_r >= 0 ? 2 * v[c_r] : v[c_d];
-            const int    type  = static_cast<int>(v[c_type]);
-            const int    group = type == frozen_type ? 0 : free_particle;
+            const double d    = c_r >= 0 ? 2 * v[c_r] : v[c_d];
+            int          type = 0;
+            std::int64_t id   = 0;
+            if (!integral_value(v[c_type], type) || !integral_value(v[c_id], id))
+              lines.error("id and type must be integers");
+            if (!(d > 0) || !std::isfinite(d))
+              lines.error("radius (or diameter) must be positive");
+            const int group = type == frozen_type ? 0 : free_particle;
             f.particles.add({v[c_x], v[c_y], v[c_z]}, d, density, type, group,
                             {v[c_vx], v[c_vy], v[c_vz]});
-            f.particles.id.back() = static_cast<std::int64_t>(v[c_id]);
+            f.particles.id.back() = id;
             if (c_wx >= 0 && c_wy >= 0 && c_wz >= 0)
               f.particles.omega.back() = {v[c_wx], v[c_wy], v[c_wz]};
             if (c_s >= 0)
@@ -265,15 +316,25 @@ namespace granulo::dem
   }
   std::vector<ContactFrame> read_lammps_contact_dump(const std::string &file)
   {
-    DumpLines                 lines(file, "LAMMPS contact dump file");
+    std::ifstream in(file);
+    if (!in)
+      fail(file, 0, "cannot open LAMMPS contact dump file");
+    return read_lammps_contact_dump(in, file);
+  }
+
+  std::vector<ContactFrame> read_lammps_contact_dump(std::istream &in, const std::string &file)
+  {
+    DumpLines                 lines(in, file);
     std::vector<ContactFrame> frames;
     while (lines.next_frame())
       {
         ContactFrame f;
-        f.timestep = std::stoll(lines.next("the timestep"));
+        f.timestep = lines.next_integer("the timestep");
         lines.expect("ITEM: NUMBER OF ENTRIES",
                      "expected 'ITEM: NUMBER OF ENTRIES' (a dump local file)");
-        const long long n = std::stoll(lines.next("the number of entries"));
+        const long long n = lines.next_integer("the number of entries");
+        if (n < 0)
+          lines.error("negative number of entries");
         lines.expect("ITEM: BOX BOUNDS", "expected 'ITEM: BOX BOUNDS'");
         for (int k = 0; k < 3; ++k)
           lines.next("box bounds");
@@ -285,8 +346,8 @@ namespace granulo::dem
             DumpContact        c;
             if (!(ls >> i >> j >> c.force_on_i.x >> c.force_on_i.y >> c.force_on_i.z))
               lines.error("expected 'id_I id_J fx fy fz'");
-            c.id_i = static_cast<std::int64_t>(i);
-            c.id_j = static_cast<std::int64_t>(j);
+            if (!integral_value(i, c.id_i) || !integral_value(j, c.id_j))
+              lines.error("atom ids must be integers");
             f.contacts.push_back(c);
           }
         frames.push_back(std::move(f));

@@ -7,6 +7,7 @@
 #include <granulo/core/parameter_io.h>
 #include <granulo/dem/parameters.h>
 
+#include <cmath>
 #include <sstream>
 
 namespace granulo::dem
@@ -185,6 +186,29 @@ namespace granulo::dem
     int axis(const std::string &a) { return a == "x" ? 0 : (a == "y" ? 1 : 2); }
   } // namespace
 
+  void check_generated_scene(const RunParameters &p)
+  {
+    if (p.scene == SceneType::lammps_data || p.scene == SceneType::lammps_dump)
+      return; // their spheres are checked once read (scene.cc)
+    const auto &file = p.prm_file;
+    using core::require;
+    require(p.sizes == SizeDistribution::mono || p.large_diameter >= p.small_diameter, file,
+            "Particles/Large diameter", "must not be smaller than Small diameter");
+    // The binary contact of the two smallest spheres must span at least
+    // Minimum steps per contact (default 10) time steps. Thesis Table 3.1
+    // material (k_n = 1e5 N/m, d = 2 mm, rho = 2500 kg/m^3, e = 0.7):
+    // t_c = 2.29e-5 s, so dt <= 2.29e-6 s; the thesis' 1e-6 s gives 23.
+    const double m_small = p.density * M_PI / 6 * std::pow(p.small_diameter, 3);
+    const double t_c     = binary_contact_time(p.contact, m_small);
+    require(t_c > 0, file, "Contact", "overdamped contact: no finite contact time");
+    std::ostringstream why;
+    why << p.time_step << " s resolves the contact time " << t_c << " s of the smallest spheres with only "
+        << t_c / p.time_step << " steps (need at least " << p.min_steps_per_contact
+        << ", Integration/Minimum steps per contact; largest step " << t_c / p.min_steps_per_contact
+        << " s)";
+    require(t_c / p.time_step >= p.min_steps_per_contact, file, "Integration/Time step", why.str());
+  }
+
   RunParameters parse_parameters(dealii::ParameterHandler &prm, const std::string &file)
   {
     RunParameters p;
@@ -303,6 +327,7 @@ namespace granulo::dem
     require(p.scene != SceneType::annular || p.outer_radius > p.inner_radius, file,
             "Annular/Outer radius", "must exceed Inner radius");
     require(p.time_step > 0, file, "Integration/Time step", "must be positive");
+    check_generated_scene(p);
     return p;
   }
 } // namespace granulo::dem

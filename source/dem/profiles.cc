@@ -1,6 +1,7 @@
 // Coarse-grained profiles: binning, stresses and block error bars.
 
 #include <granulo/core/input_error.h>
+#include <granulo/core/output_directory.h>
 #include <granulo/dem/profiles.h>
 
 #include <cmath>
@@ -369,6 +370,7 @@ namespace granulo::dem
           }
         out << '\n';
       }
+    core::close_checked(out, file);
   }
 
   void ProfileAccumulator::write(std::ostream &out) const

@@ -1,17 +1,20 @@
 // The DEM run: time loop, sampling, checkpoints, progress and outputs.
 
 #include <granulo/core/input_error.h>
+#include <granulo/core/output_directory.h>
 #include <granulo/dem/lammps_io.h>
 #include <granulo/dem/profiles.h>
 #include <granulo/dem/run.h>
 #include <granulo/dem/scene.h>
 #include <granulo/dem/snapshot.h>
 
+#include <boost/crc.hpp>
 #include <nlohmann/json.hpp>
 
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
@@ -71,59 +74,104 @@ namespace granulo::dem
       return "";
     }
 
-    constexpr std::uint64_t run_magic = 0x4e55524d454447ull;
+    /// Checkpoint layout: magic, payload size (u64), CRC-32 of the payload
+    /// (u32), 4 zero bytes, payload (simulation state, profile sums, time
+    /// series, snapshot list). The checksum makes a truncated or corrupted
+    /// file fail on restart with a message instead of being half-read.
+    constexpr std::uint64_t run_magic        = 0x324e55524d454447ull; // "GDEMRUN2"
+    constexpr std::uint64_t legacy_run_magic = 0x4e55524d454447ull;   // "GDEMRUN", no checksum
+    constexpr std::size_t   header_size      = 24;
+
+    std::uint32_t crc32(const char *data, std::size_t size)
+    {
+      boost::crc_32_type crc;
+      crc.process_bytes(data, size);
+      return crc.checksum();
+    }
+
+    template <class T>
+    void put_raw(std::string &buffer, const T &v)
+    {
+      buffer.append(reinterpret_cast<const char *>(&v), sizeof(T));
+    }
 
     void write_run_checkpoint(const std::string &path, const Scene &s,
                               const ProfileAccumulator &profile,
                               const std::vector<TimeSeriesRow> &rows,
                               const std::vector<std::pair<double, std::string>> &snapshots)
     {
-      // Written beside the target and renamed over it: a crash leaves the
-      // previous checkpoint intact.
-      const std::string tmp = path + ".tmp";
-      {
-        std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-        if (!out)
-          throw core::InputError("Checkpoint/File: cannot write " + tmp);
-        out.write(reinterpret_cast<const char *>(&run_magic), sizeof(run_magic));
-        s.sim.write_checkpoint(out);
-        profile.write(out);
-        const std::uint64_t n = rows.size();
-        out.write(reinterpret_cast<const char *>(&n), sizeof(n));
-        out.write(reinterpret_cast<const char *>(rows.data()), n * sizeof(TimeSeriesRow));
-        const std::uint64_t m = snapshots.size();
-        out.write(reinterpret_cast<const char *>(&m), sizeof(m));
-        for (const auto &[t, name] : snapshots)
-          {
-            const std::uint64_t len = name.size();
-            out.write(reinterpret_cast<const char *>(&t), sizeof(t));
-            out.write(reinterpret_cast<const char *>(&len), sizeof(len));
-            out.write(name.data(), len);
-          }
-        out.flush();
-        if (!out)
-          throw core::InputError("Checkpoint/File: cannot write " + tmp);
-      }
-      std::error_code ec;
-      std::filesystem::rename(tmp, path, ec);
-      if (ec)
-        throw core::InputError("Checkpoint/File: cannot rename " + tmp + ": " + ec.message());
+      std::ostringstream out(std::ios::binary);
+      s.sim.write_checkpoint(out);
+      profile.write(out);
+      const std::uint64_t n = rows.size();
+      out.write(reinterpret_cast<const char *>(&n), sizeof(n));
+      out.write(reinterpret_cast<const char *>(rows.data()), n * sizeof(TimeSeriesRow));
+      const std::uint64_t m = snapshots.size();
+      out.write(reinterpret_cast<const char *>(&m), sizeof(m));
+      for (const auto &[t, name] : snapshots)
+        {
+          const std::uint64_t len = name.size();
+          out.write(reinterpret_cast<const char *>(&t), sizeof(t));
+          out.write(reinterpret_cast<const char *>(&len), sizeof(len));
+          out.write(name.data(), len);
+        }
+      const std::string payload = std::move(out).str();
+      std::string       file;
+      file.reserve(header_size + payload.size());
+      put_raw(file, run_magic);
+      put_raw(file, static_cast<std::uint64_t>(payload.size()));
+      put_raw(file, crc32(payload.data(), payload.size()));
+      put_raw(file, std::uint32_t(0));
+      file += payload;
+      // Through a temporary, fsynced and renamed: a crash, a full disk or a
+      // file-size limit leaves the previous checkpoint intact.
+      try
+        {
+          core::write_file_atomically(path, file.data(), file.size());
+        }
+      catch (const core::OutputError &e)
+        {
+          throw core::OutputError(std::string("Checkpoint/File: ") + e.what() +
+                                  " (the previous checkpoint is kept)");
+        }
     }
 
     void read_run_checkpoint(const std::string &path, Scene &s, ProfileAccumulator &profile,
                              std::vector<TimeSeriesRow> &rows,
                              std::vector<std::pair<double, std::string>> &snapshots)
     {
-      std::ifstream in(path, std::ios::binary);
-      if (!in)
+      std::ifstream file(path, std::ios::binary);
+      if (!file)
         throw core::InputError("Checkpoint/File: cannot open " + path);
       try
         {
-          std::uint64_t m = 0;
-          in.read(reinterpret_cast<char *>(&m), sizeof(m));
-          if (!in || m != run_magic)
+          std::ostringstream whole(std::ios::binary);
+          whole << file.rdbuf();
+          const std::string bytes = std::move(whole).str();
+          std::uint64_t     magic = 0, size = 0;
+          std::uint32_t     crc   = 0;
+          if (bytes.size() >= sizeof(magic))
+            std::memcpy(&magic, bytes.data(), sizeof(magic));
+          if (magic == legacy_run_magic)
+            throw core::InputError("written by an older granulo without a checksum; start the run "
+                                   "afresh (Checkpoint/Restart = false)");
+          if (magic != run_magic)
             throw core::InputError("not a granulo DEM run checkpoint");
-          const std::size_t n_particles = s.sim.particles.size();
+          if (bytes.size() < header_size)
+            throw core::InputError("truncated: " + std::to_string(bytes.size()) +
+                                   " bytes, shorter than its header");
+          std::memcpy(&size, bytes.data() + 8, sizeof(size));
+          std::memcpy(&crc, bytes.data() + 16, sizeof(crc));
+          if (bytes.size() - header_size != size)
+            throw core::InputError((bytes.size() - header_size < size ? "truncated: " : "corrupt: ") +
+                                   std::to_string(bytes.size() - header_size) +
+                                   " bytes of state where its header announces " +
+                                   std::to_string(size));
+          if (crc32(bytes.data() + header_size, size) != crc)
+            throw core::InputError("corrupt: the checksum (CRC-32) of its content does not match");
+
+          std::istringstream in(bytes.substr(header_size), std::ios::binary);
+          const std::size_t  n_particles = s.sim.particles.size();
           s.sim.read_checkpoint(in);
           if (s.sim.particles.size() != n_particles)
             throw core::InputError("it holds " + std::to_string(s.sim.particles.size()) +
@@ -132,21 +180,29 @@ namespace granulo::dem
           profile.read(in);
           std::uint64_t n = 0;
           in.read(reinterpret_cast<char *>(&n), sizeof(n));
+          if (!in || n > size / sizeof(TimeSeriesRow))
+            throw core::InputError("corrupt time series");
           rows.resize(n);
           in.read(reinterpret_cast<char *>(rows.data()), n * sizeof(TimeSeriesRow));
           std::uint64_t k = 0;
           in.read(reinterpret_cast<char *>(&k), sizeof(k));
+          if (!in || k > size)
+            throw core::InputError("corrupt snapshot list");
           snapshots.resize(k);
           for (auto &[t, name] : snapshots)
             {
               std::uint64_t len = 0;
               in.read(reinterpret_cast<char *>(&t), sizeof(t));
               in.read(reinterpret_cast<char *>(&len), sizeof(len));
+              if (!in || len > size)
+                throw core::InputError("corrupt snapshot list");
               name.resize(len);
               in.read(name.data(), len);
             }
           if (!in)
             throw core::InputError("truncated");
+          if (in.peek() != std::char_traits<char>::eof())
+            throw core::InputError("corrupt: bytes left over after the state");
         }
       catch (const core::InputError &e)
         {
@@ -171,6 +227,14 @@ namespace granulo::dem
         out << static_cast<long long>(r.step) << ',' << r.time << ',' << r.strain << ',' << r.P
             << ',' << r.mu << ',' << r.phi << ',' << r.kinetic_energy << ','
             << r.rotational_energy << ',' << r.height << ',' << r.gamma_dot << ',' << r.I << '\n';
+      core::close_checked(out, file);
+    }
+
+    void write_summary(const std::string &file, const nlohmann::json &j)
+    {
+      std::ofstream out(file);
+      out << j.dump(2) << '\n';
+      core::close_checked(out, file);
     }
 
     /// LAMMPS dump: every frame is one sample of the steady window.
@@ -243,7 +307,7 @@ namespace granulo::dem
       j["contact_stress"] = s.has_dump_contacts ? "contacts of the local dump" :
                             s.atom_stress       ? "per-atom stress columns" :
                                                   "absent (kinetic only)";
-      std::ofstream(out.file("summary.json")) << j.dump(2) << '\n';
+      write_summary(out.file("summary.json"), j);
       log << "granulo dem: coarse-grained " << frames.size() << " frames of " << prm.dump_file
           << '\n';
     }
@@ -276,7 +340,7 @@ namespace granulo::dem
         std::ifstream in(path, std::ios::binary);
         in.read(reinterpret_cast<char *>(&m), sizeof(m));
       }
-    if (m != run_magic)
+    if (m != run_magic && m != legacy_run_magic)
       throw core::InputError("Checkpoint/File: '" + path +
                              "' exists and is not a granulo DEM checkpoint; choose another name");
   }
@@ -433,7 +497,7 @@ namespace granulo::dem
     put("phi", phi);
     put("I", I);
     put("gamma_dot", gd);
-    std::ofstream(out.file("summary.json")) << j.dump(2) << '\n';
+    write_summary(out.file("summary.json"), j);
     log << "granulo dem: " << n_steps - start_step << " steps in " << std::setprecision(4) << wall
         << " s; steady mu = " << j["steady"]["mu"]["mean"].get<double>() << " +- "
         << j["steady"]["mu"]["error"].get<double>() << ", phi = "

@@ -261,6 +261,21 @@ namespace granulo::dem
             box.length.x    = prm.box_x_diameters * s.mean_diameter;
             box.length.z    = prm.box_z_diameters * s.mean_diameter;
             box.length.y    = solid_volume(d) / (prm.initial_solid_fraction * box.length.x * box.length.z);
+            {
+              // The servo compacts the box; sheared, it stays looser than
+              // random close packing. The Lees-Edwards neighbour grid needs
+              // three cells (largest diameter + skin) along y.
+              const double phi_rcp  = 0.64;
+              const double h_packed = solid_volume(d) / (phi_rcp * box.length.x * box.length.z);
+              const double stencil  = 3 * (d_large + skin);
+              if (h_packed < stencil)
+                fail(prm, "Particles/Number of particles",
+                     std::to_string(prm.n_particles) + " spheres fill the " + fmt(box.length.x) + " x " +
+                       fmt(box.length.z) + " m box only " + fmt(h_packed) +
+                       " m high at solid fraction 0.64; the Lees-Edwards neighbour stencil needs " +
+                       fmt(stencil) + " m (3 x (largest diameter + skin)): use more spheres or "
+                       "shorter Simple shear/Box length x, z");
+            }
             const double rate = prm.impose_inertial_number ?
                                   prm.inertial_number * std::sqrt(prm.pressure / prm.density) / s.mean_diameter :
                                   prm.shear_rate;

@@ -34,15 +34,7 @@ namespace granulo::dem
     for (std::size_t i = 0; i < particles.size(); ++i)
       if (particles.is_free(i) && (m_small == 0 || particles.mass[i] < m_small))
         m_small = particles.mass[i];
-    if (m_small == 0)
-      return 0;
-    const double m_eff = 0.5 * m_small;
-    const double k     = contact.normal_stiffness;
-    const double gamma = contact.model == ContactModel::thesis ?
-                           damping_for_restitution(contact.restitution, k, m_eff) :
-                           m_eff * contact.normal_damping_rate;
-    const double w2 = k / m_eff - std::pow(gamma / (2 * m_eff), 2);
-    return w2 > 0 ? M_PI / std::sqrt(w2) : 0;
+    return m_small == 0 ? 0 : binary_contact_time(contact, m_small);
   }
 
   void Simulation::initialize(double skin)

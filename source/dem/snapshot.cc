@@ -1,4 +1,5 @@
 #include <granulo/core/input_error.h>
+#include <granulo/core/output_directory.h>
 #include <granulo/dem/snapshot.h>
 
 #include <fstream>
@@ -53,6 +54,7 @@ namespace granulo::dem
       out << i << '\n';
     out << "</DataArray>\n</Verts>\n";
     out << "</Piece>\n</PolyData>\n</VTKFile>\n";
+    core::close_checked(out, file);
   }
 
   void write_pvd(const std::string &file,
@@ -66,5 +68,6 @@ namespace granulo::dem
     for (const auto &[t, name] : snapshots)
       out << "<DataSet timestep=\"" << t << "\" file=\"" << name << "\"/>\n";
     out << "</Collection>\n</VTKFile>\n";
+    core::close_checked(out, file);
   }
 } // namespace granulo::dem

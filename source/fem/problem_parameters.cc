@@ -3,7 +3,9 @@
 #include <granulo/core/parameter_io.h>
 #include <granulo/fem/problem_parameters.h>
 
+#include <cmath>
 #include <filesystem>
+#include <sstream>
 
 namespace granulo::fem
 {
@@ -13,6 +15,99 @@ namespace granulo::fem
   using dealii::Patterns::FileName;
   using dealii::Patterns::Integer;
   using dealii::Patterns::Selection;
+
+  namespace
+  {
+    std::string fmt(const double v)
+    {
+      std::ostringstream s;
+      s << v;
+      return s.str();
+    }
+
+    /// Fewer grains than this across the gap (or the height) draw a warning:
+    /// a continuum description needs several grains across, and the NGF
+    /// parameters were calibrated on cells of tens of grains.
+    constexpr double min_grains_across = 10;
+
+    /// Above this inertial number the flow leaves the dense regime in which
+    /// the mu(I) laws and the linear phi(I) were calibrated (phi reaches
+    /// phi_min at I = 1): a warning.
+    constexpr double dense_flow_inertial_number = 1;
+
+    /// Inputs that are valid one by one but not together: the grain size
+    /// against the cell, and the wall speeds against the range of the law.
+    void check_consistency(const ProblemParameters &p, const std::string &filename)
+    {
+      using Type        = GeometryParameters::Type;
+      const auto  &g    = p.geometry;
+      const double d    = p.material.grain_diameter;
+      const bool radial = g.type == Type::annulus || g.type == Type::split_bottom;
+      if (g.type == Type::mesh_file)
+        return; // the extent is known only once the mesh is read
+      struct Extent
+      {
+        const char *entry, *name;
+        double      length;
+      };
+      std::vector<Extent> extents;
+      if (radial)
+        extents.push_back({"Geometry/Outer radius", "gap R_out - R_in", g.outer_radius - g.inner_radius});
+      if (!radial || p.dimension == 2)
+        extents.push_back({"Geometry/Height", "height", g.height});
+      for (const auto &e : extents)
+        {
+          require(d < e.length, filename, "Material/Grain diameter",
+                  "d = " + fmt(d) + " m does not fit in the " + e.name + " (" + fmt(e.length) +
+                    " m, " + e.entry + ")");
+          if (e.length < min_grains_across * d)
+            core::warn(filename, "Material/Grain diameter",
+                       "the " + std::string(e.name) + " is only " + fmt(e.length / d) +
+                         " grains across (fewer than " + fmt(min_grains_across) +
+                         "): a continuum model means little at that scale");
+        }
+      if (g.type == Type::split_bottom)
+        require(g.split_radius - g.inner_radius >= d && g.outer_radius - g.split_radius >= d,
+                filename, "Geometry/Split radius",
+                "must lie at least one grain diameter inside the cell");
+
+      // A lower bound on the largest inertial number in the cell: the
+      // largest shear rate is at least the mean one, |Delta v| / gap (the
+      // annulus: r |d omega/dr| >= R_in |d omega/dr|), and the pressure is
+      // at most P_conf + phi rho_s g H.
+      const auto  &bc = p.boundary;
+      const double mean_shear_rate =
+        radial ? g.inner_radius *
+                   std::abs(bc.inner_wall_angular_velocity - bc.outer_wall_angular_velocity) /
+                   (g.outer_radius - g.inner_radius) :
+                 std::abs(bc.top_wall_velocity - bc.bottom_wall_velocity) / g.height;
+      const double P_max = std::max(p.loading.confining_pressure +
+                                      p.material.solid_fraction * p.material.grain_density *
+                                        p.loading.gravity * g.height,
+                                    p.loading.pressure_floor);
+      const double I_lower =
+        mean_shear_rate * d / std::sqrt(P_max / p.material.grain_density);
+      const char *speed_entry =
+        radial ? "Boundary conditions/Inner wall angular velocity" : "Boundary conditions/Top wall velocity";
+      const auto &rh = p.rheology;
+      if (rh.law == Rheology::Law::jop && rh.jop_cap > 0)
+        {
+          // Jop: I(mu) = I_0 (mu - mu_s) / (mu_2 - mu) has no solution at
+          // mu >= mu_2, and the solver represents it up to the cap.
+          const double I_cap = rh.I_0 * (1 - rh.jop_cap) / rh.jop_cap;
+          require(I_lower < I_cap, filename, speed_entry,
+                  "the wall speeds shear the cell at a mean inertial number of at least " +
+                    fmt(I_lower) + ", which the Jop law reaches only at mu >= mu_2 - " +
+                    fmt(rh.jop_cap) + " (mu_2 - mu_s) (I = " + fmt(I_cap) +
+                    "): no steady solution");
+        }
+      if (I_lower > dense_flow_inertial_number)
+        core::warn(filename, speed_entry,
+                   "the mean inertial number across the cell is at least " + fmt(I_lower) +
+                     ", above " + fmt(dense_flow_inertial_number) +
+                     ": outside the dense-flow range in which mu(I) and phi(I) are calibrated");
+    }
+  } // namespace
 
   void GeometryParameters::declare_parameters(dealii::ParameterHandler &prm)
   {
@@ -308,5 +403,6 @@ namespace granulo::fem
     require(P_min > 0, filename, "Loading/Confining pressure",
             "the pressure must be positive somewhere: set Confining pressure "
             "or Pressure floor > 0");
+    check_consistency(*this, filename);
   }
 } // namespace granulo::fem

@@ -31,6 +31,7 @@ namespace granulo::fem
           out << ',' << v.g << ',' << v.mu << ',' << v.I << ',' << v.P << ','
               << v.gamma_dot << ',' << v.phi << '\n';
         }
+      core::close_checked(out, file);
     }
 
     template <int dim>
@@ -123,13 +124,20 @@ namespace granulo::fem
         }
       summary["regularisation"] = reg;
 
-      prm.print_parameters(output.file("parameters.prm"),
-                           dealii::ParameterHandler::OutputStyle::PRM);
+      {
+        std::ofstream out(output.file("parameters.prm"));
+        prm.print_parameters(out, dealii::ParameterHandler::OutputStyle::PRM);
+        core::close_checked(out, output.file("parameters.prm"));
+      }
       write_profile_csv(output.file("profile.csv"), solver.profile(),
                         axisymmetric);
       if (dim == 2)
         solver.write_vtu(output.file(""));
-      std::ofstream(output.file("summary.json")) << summary.dump(2) << '\n';
+      {
+        std::ofstream out(output.file("summary.json"));
+        out << summary.dump(2) << '\n';
+        core::close_checked(out, output.file("summary.json"));
+      }
       output.commit();
 
       std::cout << "converged in " << report.iterations << " iterations, "

@@ -99,3 +99,77 @@ TEST(dem_lammps_io, ContactDumpGivesContactStress)
   EXPECT_NEAR(sxz[0], 1000.0, 1e-8);
   EXPECT_EQ(test::summary(prm)["contact_stress"], "contacts of the local dump");
 }
+
+namespace
+{
+  /// The InputError message of reading @p text as a dump (or "" if read).
+  std::string dump_error(const std::string &text, const bool contacts = false)
+  {
+    std::istringstream in(text);
+    try
+      {
+        if (contacts)
+          read_lammps_contact_dump(in, "t.dump");
+        else
+          read_lammps_dump(in, "t.dump", 2500, 2);
+      }
+    catch (const granulo::core::InputError &e)
+      {
+        return e.what();
+      }
+    return "";
+  }
+
+  const std::string dump_head = "ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n1\nITEM: BOX BOUNDS pp pp ff\n"
+                                "0 1\n0 1\n0 1\nITEM: ATOMS id type x y z vx vy vz radius\n";
+} // namespace
+
+// Regressions of issue 11 (found reviewing the readers for fuzzing): these
+// inputs threw std::invalid_argument (std::stoll) or converted an
+// out-of-range double to an integer (undefined behaviour) instead of a
+// one-line InputError naming the file and line.
+TEST(dem_lammps_io, MalformedDumpCountsAndColumnsAreInputErrorsNamingTheLine)
+{
+  EXPECT_EQ(dump_error("ITEM: TIMESTEP\nabc\n"), "t.dump:2: expected an integer: the timestep");
+  EXPECT_EQ(dump_error("ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n99999999999999999999\n"),
+            "t.dump:4: expected an integer: the number of atoms");
+  EXPECT_EQ(dump_error("ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n-3\n"),
+            "t.dump:4: negative number of atoms");
+  EXPECT_EQ(dump_error(dump_head + "1 1e300 0.5 0.5 0.5 0 0 0 0.01\n"),
+            "t.dump:10: id and type must be integers");
+  EXPECT_EQ(dump_error(dump_head + "1.5 1 0.5 0.5 0.5 0 0 0 0.01\n"),
+            "t.dump:10: id and type must be integers");
+  EXPECT_EQ(dump_error(dump_head + "1 1 0.5 0.5 0.5 0 0 0 -0.01\n"),
+            "t.dump:10: radius (or diameter) must be positive");
+  EXPECT_EQ(dump_error("ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n0\nITEM: BOX BOUNDS pp pp ff\n1 0\n"),
+            "t.dump:6: empty box: hi must exceed lo");
+  EXPECT_EQ(dump_error("ITEM: TIMESTEP\n0\nITEM: NUMBER OF ENTRIES\n1\nITEM: BOX BOUNDS pp pp ff\n0 1\n0 1\n"
+                       "0 1\nITEM: ENTRIES a b c d e\n1e30 2 0 0 1\n",
+                       true),
+            "t.dump:10: atom ids must be integers");
+  EXPECT_EQ(dump_error(dump_head + "1 1 0.5 0.5 0.5 0 0 0 0.01\n"), "");
+}
+
+TEST(dem_lammps_io, DataFileWithRepeatedIdOrNonPositiveDiameterIsRefused)
+{
+  const std::string head = "title\n\n2 atoms\n0 1 xlo xhi\n0 1 ylo yhi\n0 1 zlo zhi\n\nAtoms # sphere\n\n";
+  auto error = [](const std::string &text) {
+    std::istringstream in(text);
+    Particles          p;
+    Box                box;
+    try
+      {
+        read_lammps_data(in, "t.data", p, box, 2);
+      }
+    catch (const granulo::core::InputError &e)
+      {
+        return std::string(e.what());
+      }
+    return std::string();
+  };
+  EXPECT_EQ(error(head + "1 1 0.1 2500 0.2 0.2 0.2\n1 1 0.1 2500 0.6 0.6 0.6\n"),
+            "t.data:11: atom id 1 appears twice");
+  EXPECT_EQ(error(head + "1 1 0.1 2500 0.2 0.2 0.2\n2 1 0 2500 0.6 0.6 0.6\n"),
+            "t.data:11: diameter and density must be positive");
+  EXPECT_EQ(error(head + "1 1 0.1 2500 0.2 0.2 0.2\n2 1 0.1 2500 0.6 0.6 0.6\n"), "");
+}

@@ -1,6 +1,9 @@
 #ifndef GRANULO_CORE_OUTPUT_DIRECTORY_H
 #define GRANULO_CORE_OUTPUT_DIRECTORY_H
 
+#include <cstddef>
+#include <iosfwd>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -47,6 +50,28 @@ namespace granulo::core
     std::string staging_path;
     bool        committed = false;
   };
+
+  /// A results or checkpoint file that could not be written completely (disk
+  /// full, file-size limit, I/O error). The message is one line naming the
+  /// file and the system's reason; the run ends with a non-zero exit and
+  /// the previous results (or checkpoint) are left as they were.
+  class OutputError : public std::runtime_error
+  {
+  public:
+    explicit OutputError(const std::string &message);
+  };
+
+  /// Flush and close @p out, which was opened on @p file; throws
+  /// OutputError if it never opened or any write failed. Every writer of a
+  /// results file ends with it: a short file must never be committed.
+  void close_checked(std::ofstream &out, const std::string &file);
+
+  /// Write @p size bytes to @p file through a new temporary beside it
+  /// (file + ".tmp"), fsync it, rename it over @p file and fsync the folder:
+  /// afterwards @p file holds either its old content or all of the new one,
+  /// even after a crash or a power cut. Throws OutputError (the temporary
+  /// removed) if any step fails.
+  void write_file_atomically(const std::string &file, const char *data, std::size_t size);
 
   /// Throws InputError (naming `entry`) unless `path` may be made or
   /// replaced as granulo's output folder; see StagedOutputDirectory.

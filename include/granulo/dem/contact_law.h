@@ -45,6 +45,20 @@ namespace granulo::dem
     return 2.0 * std::sqrt(m_eff * k_n) * (-l) / std::sqrt(M_PI * M_PI + l * l);
   }
 
+  /// Duration (s) of a binary collision of two spheres of mass @p m each
+  /// (effective mass m/2) under the linear spring-dashpot of @p p; 0 when
+  /// the contact is overdamped.
+  inline double binary_contact_time(const ContactParameters &p, double m)
+  {
+    const double m_eff = 0.5 * m;
+    const double k     = p.normal_stiffness;
+    const double gamma = p.model == ContactModel::thesis ?
+                           damping_for_restitution(p.restitution, k, m_eff) :
+                           m_eff * p.normal_damping_rate;
+    const double w2 = k / m_eff - (gamma / (2 * m_eff)) * (gamma / (2 * m_eff));
+    return w2 > 0 ? M_PI / std::sqrt(w2) : 0;
+  }
+
   /// Thesis Eq. 3.1.
   class ThesisSpringDashpot
   {

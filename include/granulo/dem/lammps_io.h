@@ -5,6 +5,7 @@
 #include <granulo/dem/particles.h>
 
 #include <array>
+#include <iosfwd>
 #include <string>
 #include <vector>
 
@@ -15,6 +16,9 @@ namespace granulo::dem
   /// id vx vy vz wx wy wz). Atoms of @p frozen_type become wall group 0.
   /// Throws InputError naming the file and line on malformed input.
   void read_lammps_data(const std::string &file, Particles &particles, Box &box,
+                        int frozen_type);
+  /// The same from a stream; @p file names it in messages.
+  void read_lammps_data(std::istream &in, const std::string &file, Particles &particles, Box &box,
                         int frozen_type);
 
   /// One frame of a LAMMPS text dump (dump custom).
@@ -33,6 +37,8 @@ namespace granulo::dem
   /// used when present. Mass from @p density.
   std::vector<DumpFrame> read_lammps_dump(const std::string &file, double density,
                                           int frozen_type);
+  std::vector<DumpFrame> read_lammps_dump(std::istream &in, const std::string &file,
+                                          double density, int frozen_type);
 
   /// One contact of a LAMMPS local dump: atom ids and the force on I by J.
   struct DumpContact
@@ -51,6 +57,7 @@ namespace granulo::dem
   /// patom1 patom2`, `compute 2 all pair/local fx fy fz`, `dump 1 all local
   /// N file c_1[1] c_1[2] c_2[1] c_2[2] c_2[3]`).
   std::vector<ContactFrame> read_lammps_contact_dump(const std::string &file);
+  std::vector<ContactFrame> read_lammps_contact_dump(std::istream &in, const std::string &file);
 } // namespace granulo::dem
 
 #endif

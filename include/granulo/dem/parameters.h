@@ -18,6 +18,14 @@ namespace granulo::dem
   /// Read the declared entries; InputError names @p prm_file and the entry
   /// for values that are valid for their pattern but not together.
   RunParameters parse_parameters(dealii::ParameterHandler &prm, const std::string &prm_file);
+
+  /// Consistency of the entries of a generated scene (simple-shear,
+  /// plane-shear-gravity, annular) that can be checked before any sphere is
+  /// placed: diameters, and the time step against the contact time.
+  /// Throws InputError naming p.prm_file and the entry. (Checks that need
+  /// the packing, such as the box against the neighbour stencil, are in
+  /// build_scene.)
+  void check_generated_scene(const RunParameters &p);
 } // namespace granulo::dem
 
 #endif

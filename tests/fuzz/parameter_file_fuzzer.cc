@@ -1,0 +1,42 @@
+// Fuzz harness: the parameter-file front-end (core::parse_parameter_text on
+// deal.II's ParameterHandler) followed by the parsing and consistency checks
+// of `granulo solve` (first byte even) or `granulo dem` (odd). Any input must
+// either be accepted or refused with core::InputError.
+
+#include <deal.II/base/parameter_handler.h>
+
+#include <granulo/core/input_error.h>
+#include <granulo/core/parameter_io.h>
+#include <granulo/dem/parameters.h>
+#include <granulo/fem/problem_parameters.h>
+
+#include <cstddef>
+#include <cstdint>
+#include <string>
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t *data, std::size_t size)
+{
+  if (size == 0)
+    return 0;
+  const bool        dem = data[0] & 1;
+  const std::string text(reinterpret_cast<const char *>(data) + 1, size - 1);
+  dealii::ParameterHandler prm;
+  try
+    {
+      if (dem)
+        granulo::dem::declare_parameters(prm);
+      else
+        granulo::fem::ProblemParameters::declare_parameters(prm);
+      granulo::core::parse_parameter_text(prm, text, "fuzz.prm", data[0] & 2);
+      if (dem)
+        granulo::dem::parse_parameters(prm, "fuzz.prm");
+      else
+        {
+          granulo::fem::ProblemParameters p;
+          p.parse_parameters(prm, "fuzz.prm");
+        }
+    }
+  catch (const granulo::core::InputError &)
+    {}
+  return 0;
+}

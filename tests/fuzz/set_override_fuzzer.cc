@@ -1,0 +1,45 @@
+// Fuzz harness: the `--set Section/Entry=value` parser
+// (core::apply_override), one override per input line, on the entries of
+// `granulo solve` (first byte even) or `granulo dem` (odd), followed by the
+// parsing of the result. Any input must either be accepted or refused with
+// core::InputError.
+
+#include <deal.II/base/parameter_handler.h>
+
+#include <granulo/core/input_error.h>
+#include <granulo/core/parameter_io.h>
+#include <granulo/dem/parameters.h>
+#include <granulo/fem/problem_parameters.h>
+
+#include <cstddef>
+#include <cstdint>
+#include <sstream>
+#include <string>
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t *data, std::size_t size)
+{
+  if (size == 0)
+    return 0;
+  const bool               dem = data[0] & 1;
+  std::istringstream       lines(std::string(reinterpret_cast<const char *>(data) + 1, size - 1));
+  dealii::ParameterHandler prm;
+  try
+    {
+      if (dem)
+        granulo::dem::declare_parameters(prm);
+      else
+        granulo::fem::ProblemParameters::declare_parameters(prm);
+      for (std::string line; std::getline(lines, line);)
+        granulo::core::apply_override(prm, line);
+      if (dem)
+        granulo::dem::parse_parameters(prm, "fuzz.prm");
+      else
+        {
+          granulo::fem::ProblemParameters p;
+          p.parse_parameters(prm, "fuzz.prm");
+        }
+    }
+  catch (const granulo::core::InputError &)
+    {}
+  return 0;
+}
