@@ -89,8 +89,10 @@ namespace granulo::dem
 
     prm.enter_subsection("Loading");
     prm.declare_entry("Confining pressure", "1e4", Double(0),
-                      "Target normal stress in Pa: sigma_yy of the simple-shear servo, load of "
-                      "the plane-shear plate, radial stress of the annular outer wall.");
+                      "Target stress in Pa (compression positive): of the simple-shear box "
+                      "servo the mean pressure tr(sigma)/3 or sigma_yy (Simple shear/Controlled "
+                      "stress); the normal load per area of the plane-shear plate; the radial "
+                      "stress on the annular outer wall.");
     prm.declare_entry("Gravity", "0, 0, 0", List(Double(), 3, 3),
                       "Gravity vector g_x, g_y, g_z in m/s^2.");
     prm.leave_subsection();
@@ -103,6 +105,12 @@ namespace granulo::dem
                       "target pressure) or the shear rate.");
     prm.declare_entry("Shear rate", "50", Double(0), "Imposed shear rate in 1/s (Control = shear-rate).");
     prm.declare_entry("Inertial number", "0.1", Double(0), "Imposed I (Control = inertial-number), > 0.");
+    prm.declare_entry("Controlled stress", "mean-pressure", Selection("mean-pressure|normal-stress"),
+                      "Stress the box-height servo holds at Loading/Confining pressure: "
+                      "mean-pressure: P = tr(sigma)/3, the continuum model's pressure (then the "
+                      "measured I is the imposed one); normal-stress: sigma_yy, the normal "
+                      "stress on the shear planes. Both contact plus kinetic (velocities "
+                      "relative to the imposed shear flow), over the box volume.");
     prm.leave_subsection();
 
     prm.enter_subsection("Servo");
@@ -239,6 +247,7 @@ namespace granulo::dem
     p.impose_inertial_number = prm.get("Control") == "inertial-number";
     p.shear_rate             = prm.get_double("Shear rate");
     p.inertial_number        = prm.get_double("Inertial number");
+    p.servo_mean_pressure    = prm.get("Controlled stress") == "mean-pressure";
     prm.leave_subsection();
 
     prm.enter_subsection("Servo");

@@ -188,6 +188,30 @@ namespace granulo::dem
     return bins;
   }
 
+  StressMeasures stress_measures(const double stress[3][3])
+  {
+    double s[3][3];
+    for (int a = 0; a < 3; ++a)
+      for (int b = 0; b < 3; ++b)
+        s[a][b] = 0.5 * (stress[a][b] + stress[b][a]);
+    StressMeasures m;
+    m.P   = (s[0][0] + s[1][1] + s[2][2]) / 3;
+    m.tau = std::abs(s[0][1]);
+    m.mu  = m.tau / m.P;
+    double dev2 = 0; // sigma':sigma'
+    for (int a = 0; a < 3; ++a)
+      for (int b = 0; b < 3; ++b)
+        {
+          const double d = s[a][b] - (a == b ? m.P : 0.0);
+          dev2 += d * d;
+        }
+    m.tau_bar   = std::sqrt(0.5 * dev2);
+    m.mu_normal = m.tau / s[1][1];
+    m.N_1       = s[0][0] - s[1][1];
+    m.N_2       = s[1][1] - s[2][2];
+    return m;
+  }
+
   std::vector<BinValues> evaluate_bins(const std::vector<BinSums> &sums,
                                        const ProfileGeometry     &geometry,
                                        double mean_diameter, double density)
@@ -213,8 +237,14 @@ namespace granulo::dem
               const double kinetic = s.mass > 0 ? s.mvv[a][b] - s.momentum[a] * s.momentum[b] / s.mass : 0;
               o.stress[a][b]       = (s.contact[a][b] + kinetic) / s.bin_volume;
             }
-        o.P  = o.stress[1][1];
-        o.mu = std::abs(0.5 * (o.stress[0][1] + o.stress[1][0])) / o.P;
+        const StressMeasures m = stress_measures(o.stress);
+        o.P         = m.P;
+        o.tau       = m.tau;
+        o.mu        = m.mu;
+        o.tau_bar   = m.tau_bar;
+        o.mu_normal = m.mu_normal;
+        o.N_1       = m.N_1;
+        o.N_2       = m.N_2;
       }
     // Shear rate from the mean flow profile: dv/dy, or r d(v_theta/r)/dr.
     const std::size_t n = out.size();
@@ -237,6 +267,40 @@ namespace granulo::dem
         o.g          = std::abs(rate) / o.mu;
       }
     return out;
+  }
+
+  BinValues whole_domain(const std::vector<BinSums> &sums)
+  {
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    BinValues    o{};
+    double       volume = 0, solid = 0, stress[3][3] = {};
+    for (const BinSums &s : sums)
+      {
+        volume += s.bin_volume;
+        solid += s.solid_volume;
+        for (int a = 0; a < 3; ++a)
+          for (int b = 0; b < 3; ++b)
+            stress[a][b] += s.contact[a][b] +
+                            (s.mass > 0 ? s.mvv[a][b] - s.momentum[a] * s.momentum[b] / s.mass : 0);
+      }
+    o.coordinate = nan;
+    o.phi        = solid / volume;
+    for (int a = 0; a < 3; ++a)
+      {
+        o.velocity[a] = o.fluctuation[a] = nan;
+        for (int b = 0; b < 3; ++b)
+          o.stress[a][b] = stress[a][b] / volume;
+      }
+    const StressMeasures m = stress_measures(o.stress);
+    o.P         = m.P;
+    o.tau       = m.tau;
+    o.mu        = m.mu;
+    o.tau_bar   = m.tau_bar;
+    o.mu_normal = m.mu_normal;
+    o.N_1       = m.N_1;
+    o.N_2       = m.N_2;
+    o.gamma_dot = o.I = o.g = nan;
+    return o;
   }
 
   MeanError block_mean(const std::vector<double> &values, unsigned int n_blocks)
@@ -337,12 +401,18 @@ namespace granulo::dem
         names.push_back(sname(a, b));
         get.push_back([a, b](const BinValues &v) { return 0.5 * (v.stress[a][b] + v.stress[b][a]); });
       }
-    names.insert(names.end(), {"P", "mu", "gamma_dot", "I", "g"});
+    names.insert(names.end(), {"P", "mu", "gamma_dot", "I", "g", "tau", "tau_bar", "mu_normal",
+                               "N_1", "N_2"});
     get.push_back([](const BinValues &v) { return v.P; });
     get.push_back([](const BinValues &v) { return v.mu; });
     get.push_back([](const BinValues &v) { return v.gamma_dot; });
     get.push_back([](const BinValues &v) { return v.I; });
     get.push_back([](const BinValues &v) { return v.g; });
+    get.push_back([](const BinValues &v) { return v.tau; });
+    get.push_back([](const BinValues &v) { return v.tau_bar; });
+    get.push_back([](const BinValues &v) { return v.mu_normal; });
+    get.push_back([](const BinValues &v) { return v.N_1; });
+    get.push_back([](const BinValues &v) { return v.N_2; });
 
     std::ofstream out(file);
     if (!out)

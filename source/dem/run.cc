@@ -28,16 +28,19 @@ namespace granulo::dem
     struct TimeSeriesRow
     {
       double step, time, strain, P, mu, phi, kinetic_energy, rotational_energy, height, gamma_dot, I;
+      double mu_normal, tau_bar, N_1, N_2;
     };
 
     constexpr const char *time_series_header =
-      "step,time,strain,P,mu,phi,kinetic_energy,rotational_energy,height,gamma_dot,I";
+      "step,time,strain,P,mu,phi,kinetic_energy,rotational_energy,height,gamma_dot,I,"
+      "mu_normal,tau_bar,N_1,N_2";
 
-    TimeSeriesRow measure(const Scene &s)
+    /// A row of the time series: whole-domain values from a sample of
+    /// @p n_bins bins (the kinetic stress about each bin's mean velocity).
+    TimeSeriesRow measure(const Scene &s, unsigned int n_bins)
     {
       const auto [lo, hi] = profile_bounds(s);
-      const auto sums     = sample_bins(s, 1, lo, hi);
-      const auto v        = evaluate_bins(sums, s.geometry, s.mean_diameter, s.density)[0];
+      const auto v        = whole_domain(sample_bins(s, std::max(1u, n_bins), lo, hi));
       TimeSeriesRow r{};
       r.step   = static_cast<double>(s.sim.step);
       r.time   = s.sim.time;
@@ -45,6 +48,10 @@ namespace granulo::dem
       r.P      = v.P;
       r.mu     = v.mu;
       r.phi    = v.phi;
+      r.mu_normal = v.mu_normal;
+      r.tau_bar   = v.tau_bar;
+      r.N_1       = v.N_1;
+      r.N_2       = v.N_2;
       const auto &p = s.sim.particles;
       for (std::size_t i = 0; i < p.size(); ++i)
         if (p.is_free(i))
@@ -72,6 +79,11 @@ namespace granulo::dem
     }
 
     constexpr std::uint64_t run_magic = 0x4e55524d454447ull;
+    /// Layout of everything after the magic; raised whenever a stored
+    /// struct changes. Layout 1 had no version word (the simulation's
+    /// magic followed the run magic directly).
+    constexpr std::uint64_t run_layout         = 2;
+    constexpr std::uint64_t simulation_magic_1 = 0x314b434d454447ull;
 
     void write_run_checkpoint(const std::string &path, const Scene &s,
                               const ProfileAccumulator &profile,
@@ -86,6 +98,7 @@ namespace granulo::dem
         if (!out)
           throw core::InputError("Checkpoint/File: cannot write " + tmp);
         out.write(reinterpret_cast<const char *>(&run_magic), sizeof(run_magic));
+        out.write(reinterpret_cast<const char *>(&run_layout), sizeof(run_layout));
         s.sim.write_checkpoint(out);
         profile.write(out);
         const std::uint64_t n = rows.size();
@@ -123,6 +136,15 @@ namespace granulo::dem
           in.read(reinterpret_cast<char *>(&m), sizeof(m));
           if (!in || m != run_magic)
             throw core::InputError("not a granulo DEM run checkpoint");
+          std::uint64_t layout = 0;
+          in.read(reinterpret_cast<char *>(&layout), sizeof(layout));
+          if (layout == simulation_magic_1)
+            layout = 1;
+          if (!in || layout != run_layout)
+            throw core::InputError("written by another version of granulo (checkpoint layout " +
+                                   std::to_string(layout) + ", this one reads layout " +
+                                   std::to_string(run_layout) +
+                                   "); start the run again without Checkpoint/Restart");
           const std::size_t n_particles = s.sim.particles.size();
           s.sim.read_checkpoint(in);
           if (s.sim.particles.size() != n_particles)
@@ -170,7 +192,8 @@ namespace granulo::dem
       for (const auto &r : rows)
         out << static_cast<long long>(r.step) << ',' << r.time << ',' << r.strain << ',' << r.P
             << ',' << r.mu << ',' << r.phi << ',' << r.kinetic_energy << ','
-            << r.rotational_energy << ',' << r.height << ',' << r.gamma_dot << ',' << r.I << '\n';
+            << r.rotational_energy << ',' << r.height << ',' << r.gamma_dot << ',' << r.I << ','
+            << r.mu_normal << ',' << r.tau_bar << ',' << r.N_1 << ',' << r.N_2 << '\n';
     }
 
     /// LAMMPS dump: every frame is one sample of the steady window.
@@ -231,7 +254,7 @@ namespace granulo::dem
           s.mean_diameter = dsum / n;
           profile.add(static_cast<unsigned int>(k * prm.n_blocks / frames.size()),
                       sample_bins(s, prm.n_bins, s.fixed_lo, s.fixed_hi));
-          auto r = measure(s);
+          auto r = measure(s, prm.n_bins);
           r.step = static_cast<double>(f.timestep);
           rows.push_back(r);
         }
@@ -306,7 +329,7 @@ namespace granulo::dem
         snapshots.clear();
       }
     else
-      rows.push_back(measure(s));
+      rows.push_back(measure(s, prm.n_bins));
 
     const std::int64_t n_steps = static_cast<std::int64_t>(prm.n_steps);
     // Samples of the steady window: steps > start that are multiples of the
@@ -344,7 +367,7 @@ namespace granulo::dem
         update_scene_controls(s);
         const std::int64_t k = sim.step;
         if (prm.time_series_interval > 0 && k % prm.time_series_interval == 0)
-          rows.push_back(measure(s));
+          rows.push_back(measure(s, prm.n_bins));
         if (k >= first && (k - first) % interval == 0 && n_samples > 0)
           {
             const auto [lo, hi] = profile_bounds(s);
@@ -388,7 +411,7 @@ namespace granulo::dem
       write_pvd(out.file("particles.pvd"), snapshots);
 
     // Steady means of the time series after the averaging start.
-    std::vector<double> P, mu, phi, I, gd;
+    std::vector<double> P, mu, phi, I, gd, mu_normal, tau_bar, N_1, N_2;
     for (const auto &r : rows)
       if (r.step > start)
         {
@@ -397,6 +420,10 @@ namespace granulo::dem
           phi.push_back(r.phi);
           I.push_back(r.I);
           gd.push_back(r.gamma_dot);
+          mu_normal.push_back(r.mu_normal);
+          tau_bar.push_back(r.tau_bar);
+          N_1.push_back(r.N_1);
+          N_2.push_back(r.N_2);
         }
     std::size_t n_free = 0;
     for (std::size_t i = 0; i < sim.particles.size(); ++i)
@@ -433,6 +460,17 @@ namespace granulo::dem
     put("phi", phi);
     put("I", I);
     put("gamma_dot", gd);
+    put("mu_normal", mu_normal);
+    put("tau_bar", tau_bar);
+    put("N_1", N_1);
+    put("N_2", N_2);
+    j["stress_definitions"] =
+      "compression positive; P = tr(sigma)/3 (contact + kinetic), mu = |sigma_flow,gradient| / P, "
+      "I = |gamma_dot| d_mean / sqrt(P / rho_p), mu_normal = |sigma_flow,gradient| / "
+      "sigma_gradient,gradient, tau_bar = sqrt(sigma':sigma' / 2), N_1 = sigma_flow - "
+      "sigma_gradient, N_2 = sigma_gradient - sigma_neutral";
+    if (prm.scene == SceneType::simple_shear)
+      j["servo_controls"] = prm.servo_mean_pressure ? "mean pressure tr(sigma)/3" : "sigma_yy";
     std::ofstream(out.file("summary.json")) << j.dump(2) << '\n';
     log << "granulo dem: " << n_steps - start_step << " steps in " << std::setprecision(4) << wall
         << " s; steady mu = " << j["steady"]["mu"]["mean"].get<double>() << " +- "

@@ -275,6 +275,7 @@ namespace granulo::dem
             for (std::size_t i = 0; i < sim.particles.size(); ++i)
               sim.particles.velocity[i].x = rate * (sim.particles.position[i].y - 0.5 * box.length.y);
             sim.servo.active                  = true;
+            sim.servo.mean_pressure           = prm.servo_mean_pressure;
             sim.servo.control.target_pressure = prm.pressure;
             sim.servo.control.gain_rate =
               prm.servo_gain * s.mean_diameter / (prm.contact.normal_stiffness * prm.time_step);

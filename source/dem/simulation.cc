@@ -118,7 +118,7 @@ namespace granulo::dem
     if (servo.active)
       {
         const double scale =
-          1.0 + servo.control.strain_rate(servo.measured_syy) * dt;
+          1.0 + servo.control.strain_rate(servo.measured_stress) * dt;
         box.length.y *= scale;
 #pragma omp parallel for schedule(static)
         for (std::size_t i = 0; i < particles.size(); ++i)
@@ -303,18 +303,22 @@ namespace granulo::dem
     if (contact.model == ContactModel::thesis)
       {
         const ThesisSpringDashpot law(contact);
-        if (servo.active)
-          compute_pair_forces<ThesisSpringDashpot, true>(law);
+        if (!servo.active)
+          compute_pair_forces<ThesisSpringDashpot, 0>(law);
+        else if (servo.mean_pressure)
+          compute_pair_forces<ThesisSpringDashpot, 2>(law);
         else
-          compute_pair_forces<ThesisSpringDashpot, false>(law);
+          compute_pair_forces<ThesisSpringDashpot, 1>(law);
       }
     else
       {
         const LammpsHookeHistory law(contact);
-        if (servo.active)
-          compute_pair_forces<LammpsHookeHistory, true>(law);
+        if (!servo.active)
+          compute_pair_forces<LammpsHookeHistory, 0>(law);
+        else if (servo.mean_pressure)
+          compute_pair_forces<LammpsHookeHistory, 2>(law);
         else
-          compute_pair_forces<LammpsHookeHistory, false>(law);
+          compute_pair_forces<LammpsHookeHistory, 1>(law);
       }
   }
 
@@ -328,7 +332,7 @@ namespace granulo::dem
     data.resize(n_fields * capacity);
   }
 
-  template <class Law, bool with_virial>
+  template <class Law, int virial>
   void Simulation::compute_pair_forces(const Law &law)
   {
     const ImageTable  table = images();
@@ -352,7 +356,7 @@ namespace granulo::dem
     Vec3             *acc_t = particles.torque.data();
     const std::uint32_t *block_first = nl.block_first.data();
     const bool        record = record_pair_forces;
-    double           *w_yy  = servo_term.data();
+    double           *w_servo  = servo_term.data();
 
     // Particles in chunks: (1) select the touching pairs of the chunk
     // (branch free), (2) gather their inputs into lanes, (3) evaluate the
@@ -373,8 +377,8 @@ namespace granulo::dem
         {
           acc_f[i] = Vec3();
           acc_t[i] = Vec3();
-          if constexpr (with_virial)
-            w_yy[i] = 0;
+          if constexpr (virial > 0)
+            w_servo[i] = 0;
         }
       for (std::size_t i_begin = block_begin; i_begin < block_end; i_begin += chunk)
         {
@@ -476,8 +480,10 @@ namespace granulo::dem
                   pf[s]       = {f, tor_j};
                   in_touch[s] = 1;
                 }
-              if constexpr (with_virial)
-                w_yy[i] += f.y * dy[k];
+              if constexpr (virial == 1)
+                w_servo[i] += f.y * dy[k];
+              else if constexpr (virial == 2)
+                w_servo[i] += f.x * dx[k] + f.y * dy[k] + f.z * dz[k];
             }
         }
       }
@@ -513,7 +519,7 @@ namespace granulo::dem
     const double *mass = p.mass.data(), *inv_m = p.inv_mass.data(), *inv_i = p.inv_inertia.data();
     Vec3       *force = p.force.data(), *torque = p.torque.data();
     Vec3       *vel = p.velocity.data(), *omg = p.omega.data();
-    double     *w_yy = servo_term.data();
+    double     *w_servo = servo_term.data();
     const double g[3] = {gravity.x, gravity.y, gravity.z};
     const bool  with_servo = servo.active;
     // Gravity and the second half kick of every particle in SIMD lanes; the
@@ -564,12 +570,24 @@ namespace granulo::dem
         vel[i]   = wall_saved[3 * k + 1];
         omg[i]   = wall_saved[3 * k + 2];
       }
-    if (with_servo)
+    if (with_servo && !servo.mean_pressure)
       for (std::size_t i = 0; i < n; ++i)
         if (p.is_free(i))
-          w_yy[i] += mass[i] * vel[i].y * vel[i].y;
+          w_servo[i] += mass[i] * vel[i].y * vel[i].y;
+    if (with_servo && servo.mean_pressure)
+      {
+        const Vec3  *pos    = p.position.data();
+        const double centre = box.lo.y + 0.5 * box.length.y;
+        for (std::size_t i = 0; i < n; ++i)
+          if (p.is_free(i))
+            {
+              const double u = vel[i].x - box.shear_rate * (pos[i].y - centre);
+              w_servo[i] += mass[i] * (u * u + vel[i].y * vel[i].y + vel[i].z * vel[i].z);
+            }
+      }
     if (servo.active)
-      servo.measured_syy = deterministic_sum(n, servo_term.data()) / box.volume();
+      servo.measured_stress = deterministic_sum(n, servo_term.data()) /
+                              (servo.mean_pressure ? 3 * box.volume() : box.volume());
 
     // Group forces (the load-controlled plates, second half kick, and the
     // radial servo need them; fixed walls do not).

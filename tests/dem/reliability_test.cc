@@ -1,6 +1,8 @@
 // Determinism across thread counts, bit-identical restart, and bad input
 // through the executable.
 
+#include <granulo/core/input_error.h>
+
 #include "run_helpers.h"
 
 #include <gtest/gtest.h>
@@ -118,4 +120,27 @@ TEST(dem_reliability, BadInputEndsWithOneLineErrorAndNoOutput)
                    "/overlapping.data\n  set Periodic = false, false, false\nend\n"
                    "subsection Integration\n  set Time step = 1e-7\nend\n",
                  "overlap by");
+}
+
+// A checkpoint of an older layout (layout 1: the simulation's magic right
+// after the run magic, no layout word) is refused with a message that says
+// so, not read as garbage.
+TEST(dem_reliability, CheckpointOfAnOlderLayoutIsRefused)
+{
+  auto prm            = test::small_simple_shear("old-layout");
+  prm.restart         = true;
+  const std::uint64_t words[2] = {0x4e55524d454447ull, 0x314b434d454447ull};
+  std::ofstream(prm.checkpoint_file, std::ios::binary)
+    .write(reinterpret_cast<const char *>(words), sizeof(words));
+  try
+    {
+      test::run(prm);
+      FAIL() << "old checkpoint accepted";
+    }
+  catch (const granulo::core::InputError &e)
+    {
+      EXPECT_NE(std::string(e.what()).find("checkpoint layout 1"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("without Checkpoint/Restart"), std::string::npos)
+        << e.what();
+    }
 }

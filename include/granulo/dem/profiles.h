@@ -34,14 +34,44 @@ namespace granulo::dem
                                    double lo, double hi);
 
   /// Per-bin quantities of a set of sums (one block or the whole window).
+  ///
+  /// Stresses are positive in compression (sigma = -(Cauchy stress)), in
+  /// the local basis (flow, gradient, neutral) = (x, y, z) of a slab or
+  /// (theta, r, z) of the annulus. The definitions are the continuum
+  /// model's (DESIGN section 2):
+  /// - P = tr(sigma)/3, the mean pressure (contact + kinetic);
+  /// - tau = |sigma_flow,gradient| (|sigma_xy|, |sigma_r theta|), the shear
+  ///   stress of the flow, and mu = tau / P;
+  /// - I = |gamma_dot| d_mean / sqrt(P / rho_p), g = |gamma_dot| / mu;
+  /// - further: mu_normal = tau / sigma_gradient,gradient (the ratio to the
+  ///   normal stress on the shear planes), tau_bar = sqrt(sigma':sigma'/2)
+  ///   with sigma' the deviator, N_1 = sigma_flow - sigma_gradient and
+  ///   N_2 = sigma_gradient - sigma_neutral (normal-stress differences,
+  ///   compression positive).
   struct BinValues
   {
     double coordinate, phi, velocity[3], fluctuation[3], stress[3][3];
     double P, mu, gamma_dot, I, g;
+    double tau, tau_bar, mu_normal, N_1, N_2;
   };
+
+  /// The stress invariants of BinValues from a (symmetrised) stress
+  /// tensor, compression positive, in the local basis.
+  struct StressMeasures
+  {
+    double P, tau, mu, tau_bar, mu_normal, N_1, N_2;
+  };
+  StressMeasures stress_measures(const double stress[3][3]);
   std::vector<BinValues> evaluate_bins(const std::vector<BinSums> &sums,
                                        const ProfileGeometry     &geometry,
                                        double mean_diameter, double density);
+
+  /// Whole-domain values of a sample of several bins: volume fraction and
+  /// stresses over the summed volume, the kinetic stress from the velocity
+  /// fluctuations about each bin's mean (so that the mean shear flow across
+  /// the domain does not count as a kinetic stress). Only phi and the
+  /// stress entries are set; velocities and rates are NaN.
+  BinValues whole_domain(const std::vector<BinSums> &sums);
 
   /// Sums of the steady window, split into blocks for error bars.
   class ProfileAccumulator

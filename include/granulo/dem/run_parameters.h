@@ -62,6 +62,8 @@ namespace granulo::dem
     bool   impose_inertial_number = true;
     double shear_rate             = 50;
     double inertial_number        = 0.1;
+    /// The box servo holds the mean pressure tr(sigma)/3 (true) or sigma_yy.
+    bool   servo_mean_pressure    = true;
     double servo_gain             = 0.3;
     double servo_max_rate         = 1.0; // in shear rates
 

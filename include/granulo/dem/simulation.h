@@ -68,12 +68,18 @@ namespace granulo::dem
     double load_acceleration = 0;
   };
 
-  /// Height servo of a Lees–Edwards box on sigma_yy.
+  /// Height servo of a Lees–Edwards box. The controlled stress (positive
+  /// in compression, contact plus kinetic part, over the box volume) is
+  /// either the mean pressure tr(sigma)/3 (mean_pressure) or the normal
+  /// stress sigma_yy on the shear planes. The kinetic part uses the
+  /// velocity relative to the imposed shear flow
+  /// v_x = shear_rate (y - y_centre).
   struct BoxServo
   {
-    bool        active = false;
+    bool        active        = false;
+    bool        mean_pressure = true;
     StressServo control;
-    double      measured_syy = 0;
+    double      measured_stress = 0;
   };
 
   /// The particle system and its time integration (velocity Verlet for
@@ -189,7 +195,9 @@ namespace granulo::dem
 
     void move_walls_and_box();
     void compute_forces();
-    template <class Law, bool with_virial>
+    /// virial: 0 none, 1 sum f_y d_y, 2 sum f.d (per owner particle, for
+    /// the box servo).
+    template <class Law, int virial>
     void compute_pair_forces(const Law &law);
     void finish_step();
   };
