@@ -31,16 +31,19 @@ namespace granulo::dem
     struct TimeSeriesRow
     {
       double step, time, strain, P, mu, phi, kinetic_energy, rotational_energy, height, gamma_dot, I;
+      double mu_normal, tau_bar, N_1, N_2;
     };
 
     constexpr const char *time_series_header =
-      "step,time,strain,P,mu,phi,kinetic_energy,rotational_energy,height,gamma_dot,I";
+      "step,time,strain,P,mu,phi,kinetic_energy,rotational_energy,height,gamma_dot,I,"
+      "mu_normal,tau_bar,N_1,N_2";
 
-    TimeSeriesRow measure(const Scene &s)
+    /// A row of the time series: whole-domain values from a sample of
+    /// @p n_bins bins (the kinetic stress about each bin's mean velocity).
+    TimeSeriesRow measure(const Scene &s, unsigned int n_bins)
     {
       const auto [lo, hi] = profile_bounds(s);
-      const auto sums     = sample_bins(s, 1, lo, hi);
-      const auto v        = evaluate_bins(sums, s.geometry, s.mean_diameter, s.density)[0];
+      const auto v        = whole_domain(sample_bins(s, std::max(1u, n_bins), lo, hi));
       TimeSeriesRow r{};
       r.step   = static_cast<double>(s.sim.step);
       r.time   = s.sim.time;
@@ -48,6 +51,10 @@ namespace granulo::dem
       r.P      = v.P;
       r.mu     = v.mu;
       r.phi    = v.phi;
+      r.mu_normal = v.mu_normal;
+      r.tau_bar   = v.tau_bar;
+      r.N_1       = v.N_1;
+      r.N_2       = v.N_2;
       const auto &p = s.sim.particles;
       for (std::size_t i = 0; i < p.size(); ++i)
         if (p.is_free(i))
@@ -74,13 +81,18 @@ namespace granulo::dem
       return "";
     }
 
-    /// Checkpoint layout: magic, payload size (u64), CRC-32 of the payload
-    /// (u32), 4 zero bytes, payload (simulation state, profile sums, time
-    /// series, snapshot list). The checksum makes a truncated or corrupted
-    /// file fail on restart with a message instead of being half-read.
-    constexpr std::uint64_t run_magic        = 0x324e55524d454447ull; // "GDEMRUN2"
-    constexpr std::uint64_t legacy_run_magic = 0x4e55524d454447ull;   // "GDEMRUN", no checksum
-    constexpr std::size_t   header_size      = 24;
+    /// Checkpoint layout 3: run magic, layout word, payload size (u64),
+    /// CRC-32 of the payload (u32), 4 zero bytes, payload (simulation
+    /// state, profile sums, time series, snapshot list). The layout word is
+    /// raised whenever a stored struct changes (layout 1 had no version
+    /// word: the simulation's magic followed the run magic directly; layout
+    /// 2 had no size and checksum). The checksum makes a truncated or
+    /// corrupted file fail on restart with a message instead of being
+    /// half-read.
+    constexpr std::uint64_t run_magic          = 0x4e55524d454447ull;
+    constexpr std::uint64_t run_layout         = 3;
+    constexpr std::uint64_t simulation_magic_1 = 0x314b434d454447ull;
+    constexpr std::size_t   header_size        = 32;
 
     std::uint32_t crc32(const char *data, std::size_t size)
     {
@@ -119,6 +131,7 @@ namespace granulo::dem
       std::string       file;
       file.reserve(header_size + payload.size());
       put_raw(file, run_magic);
+      put_raw(file, run_layout);
       put_raw(file, static_cast<std::uint64_t>(payload.size()));
       put_raw(file, crc32(payload.data(), payload.size()));
       put_raw(file, std::uint32_t(0));
@@ -152,16 +165,23 @@ namespace granulo::dem
           std::uint32_t     crc   = 0;
           if (bytes.size() >= sizeof(magic))
             std::memcpy(&magic, bytes.data(), sizeof(magic));
-          if (magic == legacy_run_magic)
-            throw core::InputError("written by an older granulo without a checksum; start the run "
-                                   "afresh (Checkpoint/Restart = false)");
           if (magic != run_magic)
             throw core::InputError("not a granulo DEM run checkpoint");
+          std::uint64_t layout = 0;
+          if (bytes.size() >= 2 * sizeof(layout))
+            std::memcpy(&layout, bytes.data() + 8, sizeof(layout));
+          if (layout == simulation_magic_1)
+            layout = 1;
+          if (layout != run_layout)
+            throw core::InputError("written by another version of granulo (checkpoint layout " +
+                                   std::to_string(layout) + ", this one reads layout " +
+                                   std::to_string(run_layout) +
+                                   "); start the run again without Checkpoint/Restart");
           if (bytes.size() < header_size)
             throw core::InputError("truncated: " + std::to_string(bytes.size()) +
                                    " bytes, shorter than its header");
-          std::memcpy(&size, bytes.data() + 8, sizeof(size));
-          std::memcpy(&crc, bytes.data() + 16, sizeof(crc));
+          std::memcpy(&size, bytes.data() + 16, sizeof(size));
+          std::memcpy(&crc, bytes.data() + 24, sizeof(crc));
           if (bytes.size() - header_size != size)
             throw core::InputError((bytes.size() - header_size < size ? "truncated: " : "corrupt: ") +
                                    std::to_string(bytes.size() - header_size) +
@@ -226,7 +246,8 @@ namespace granulo::dem
       for (const auto &r : rows)
         out << static_cast<long long>(r.step) << ',' << r.time << ',' << r.strain << ',' << r.P
             << ',' << r.mu << ',' << r.phi << ',' << r.kinetic_energy << ','
-            << r.rotational_energy << ',' << r.height << ',' << r.gamma_dot << ',' << r.I << '\n';
+            << r.rotational_energy << ',' << r.height << ',' << r.gamma_dot << ',' << r.I << ','
+            << r.mu_normal << ',' << r.tau_bar << ',' << r.N_1 << ',' << r.N_2 << '\n';
       core::close_checked(out, file);
     }
 
@@ -295,7 +316,7 @@ namespace granulo::dem
           s.mean_diameter = dsum / n;
           profile.add(static_cast<unsigned int>(k * prm.n_blocks / frames.size()),
                       sample_bins(s, prm.n_bins, s.fixed_lo, s.fixed_hi));
-          auto r = measure(s);
+          auto r = measure(s, prm.n_bins);
           r.step = static_cast<double>(f.timestep);
           rows.push_back(r);
         }
@@ -340,7 +361,7 @@ namespace granulo::dem
         std::ifstream in(path, std::ios::binary);
         in.read(reinterpret_cast<char *>(&m), sizeof(m));
       }
-    if (m != run_magic && m != legacy_run_magic)
+    if (m != run_magic)
       throw core::InputError("Checkpoint/File: '" + path +
                              "' exists and is not a granulo DEM checkpoint; choose another name");
   }
@@ -370,7 +391,7 @@ namespace granulo::dem
         snapshots.clear();
       }
     else
-      rows.push_back(measure(s));
+      rows.push_back(measure(s, prm.n_bins));
 
     const std::int64_t n_steps = static_cast<std::int64_t>(prm.n_steps);
     // Samples of the steady window: steps > start that are multiples of the
@@ -408,7 +429,7 @@ namespace granulo::dem
         update_scene_controls(s);
         const std::int64_t k = sim.step;
         if (prm.time_series_interval > 0 && k % prm.time_series_interval == 0)
-          rows.push_back(measure(s));
+          rows.push_back(measure(s, prm.n_bins));
         if (k >= first && (k - first) % interval == 0 && n_samples > 0)
           {
             const auto [lo, hi] = profile_bounds(s);
@@ -452,7 +473,7 @@ namespace granulo::dem
       write_pvd(out.file("particles.pvd"), snapshots);
 
     // Steady means of the time series after the averaging start.
-    std::vector<double> P, mu, phi, I, gd;
+    std::vector<double> P, mu, phi, I, gd, mu_normal, tau_bar, N_1, N_2;
     for (const auto &r : rows)
       if (r.step > start)
         {
@@ -461,6 +482,10 @@ namespace granulo::dem
           phi.push_back(r.phi);
           I.push_back(r.I);
           gd.push_back(r.gamma_dot);
+          mu_normal.push_back(r.mu_normal);
+          tau_bar.push_back(r.tau_bar);
+          N_1.push_back(r.N_1);
+          N_2.push_back(r.N_2);
         }
     std::size_t n_free = 0;
     for (std::size_t i = 0; i < sim.particles.size(); ++i)
@@ -497,6 +522,17 @@ namespace granulo::dem
     put("phi", phi);
     put("I", I);
     put("gamma_dot", gd);
+    put("mu_normal", mu_normal);
+    put("tau_bar", tau_bar);
+    put("N_1", N_1);
+    put("N_2", N_2);
+    j["stress_definitions"] =
+      "compression positive; P = tr(sigma)/3 (contact + kinetic), mu = |sigma_flow,gradient| / P, "
+      "I = |gamma_dot| d_mean / sqrt(P / rho_p), mu_normal = |sigma_flow,gradient| / "
+      "sigma_gradient,gradient, tau_bar = sqrt(sigma':sigma' / 2), N_1 = sigma_flow - "
+      "sigma_gradient, N_2 = sigma_gradient - sigma_neutral";
+    if (prm.scene == SceneType::simple_shear)
+      j["servo_controls"] = prm.servo_mean_pressure ? "mean pressure tr(sigma)/3" : "sigma_yy";
     write_summary(out.file("summary.json"), j);
     log << "granulo dem: " << n_steps - start_step << " steps in " << std::setprecision(4) << wall
         << " s; steady mu = " << j["steady"]["mu"]["mean"].get<double>() << " +- "
