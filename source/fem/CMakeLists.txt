@@ -1,7 +1,23 @@
+# The continuum layer (README, Layout): physics (weak forms), the discrete
+# problem, the nonlinear strategies, the scenes, post-processing, and the
+# SteadySolver that puts them together.
 add_library(granulo_fem STATIC
   banded_lu.cc
   rheology.cc
   problem_parameters.cc
+  physics.cc
+  discrete_problem.cc
+  nonlinear/solve_report.cc
+  nonlinear/newton.cc
+  nonlinear/fluidity_predictor.cc
+  nonlinear/continuation.cc
+  nonlinear/picard.cc
+  nonlinear/stress_level_shooting.cc
+  scenes/registry.cc
+  scenes/annulus.cc
+  scenes/plane_shear.cc
+  postprocessing.cc
+  output_files.cc
   steady_solver.cc
   solve_command.cc)
 granulo_setup_target(granulo_fem)

@@ -3,6 +3,7 @@
 #include <granulo/core/input_error.h>
 #include <granulo/core/output_directory.h>
 #include <granulo/fem/commands.h>
+#include <granulo/fem/output_files.h>
 #include <granulo/fem/steady_solver.h>
 
 #include <nlohmann/json.hpp>
@@ -15,52 +16,6 @@ namespace granulo::fem
 {
   namespace
   {
-    void write_profile_csv(const std::string              &file,
-                           const std::vector<PointValues> &profile,
-                           const bool                      axisymmetric)
-    {
-      std::ofstream out(file);
-      out << std::setprecision(12);
-      out << (axisymmetric ? "r,omega,v_theta" : "y,v_x")
-          << ",g,mu,I,P,gamma_dot,phi\n";
-      for (const auto &v : profile)
-        {
-          out << v.coordinate << ',' << v.omega;
-          if (axisymmetric)
-            out << ',' << v.velocity;
-          out << ',' << v.g << ',' << v.mu << ',' << v.I << ',' << v.P << ','
-              << v.gamma_dot << ',' << v.phi << '\n';
-        }
-    }
-
-    template <int dim>
-    nlohmann::json wall_stress_ratios(const SteadySolver<dim> &solver)
-    {
-      nlohmann::json mu;
-      if constexpr (dim == 1)
-        {
-          const auto &g      = solver.parameters().geometry;
-          const bool  planar = g.type == GeometryParameters::Type::plane_shear;
-          const double a     = planar ? 0. : g.inner_radius;
-          const double b     = planar ? g.height : g.outer_radius;
-          const auto   walls = solver.walls();
-          mu[walls[0].first] =
-            solver.point_values(dealii::Point<1>(a)).mu;
-          mu[walls[1].first] =
-            solver.point_values(dealii::Point<1>(b)).mu;
-        }
-      else
-        {
-          const auto &g = solver.parameters().geometry;
-          const double z = 0.5 * g.height;
-          mu["inner"] =
-            solver.point_values(dealii::Point<2>(g.inner_radius, z)).mu;
-          mu["outer"] =
-            solver.point_values(dealii::Point<2>(g.outer_radius, z)).mu;
-        }
-      return mu;
-    }
-
     template <int dim>
     int run_solve(const ProblemParameters  &p,
                   dealii::ParameterHandler &prm,
@@ -84,49 +39,13 @@ namespace granulo::fem
 
       const bool axisymmetric =
         p.coordinate_system == CoordinateSystem::axisymmetric;
-      const auto loads = solver.wall_loads();
-
-      nlohmann::json summary;
-      summary["converged"]         = report.converged;
-      summary["newton_iterations"] = report.iterations;
-      summary["nonlinear_method"] =
-        p.solver.method == NonlinearSolverParameters::Method::picard &&
-            solver.nonlocal() ?
-          "picard" :
-          "newton";
-      summary["residual_history"] = report.residual_history;
-      summary["step_lengths"]     = report.step_lengths;
-      summary["n_dofs"]           = solver.n_dofs();
-      summary["linear_solves"]    = report.linear_solves;
-      if (solver.nonlocal())
-        summary["stress_level_shooting"] = {
-          {"used", report.from_shooting},
-          {"speed_evaluations", report.shooting_evaluations}};
-      summary["wall_time_s"]      = report.wall_time_s;
-      summary["model"]            = p.rheology.model_name();
-      summary["local_law"]        = p.rheology.law_name();
-      summary[axisymmetric ? "torques" : "wall_shear_stress"] = loads;
-      summary["torque_units"] =
-        axisymmetric ? (dim == 1 ? "N m per m of height" : "N m") : "Pa";
-      summary["mu_wall"] = wall_stress_ratios(solver);
-      nlohmann::json reg;
-      if (solver.nonlocal())
-        {
-          reg["stress_ratio_smoothing"] = p.rheology.stress_ratio_smoothing;
-          if (p.rheology.law == Rheology::Law::jop)
-            reg["jop_cap"] = p.rheology.jop_cap;
-        }
-      else
-        {
-          reg["local_regularisation_I"] = p.rheology.local_regularisation;
-          reg["continuation_stages"]    = report.continuation_stages;
-        }
-      summary["regularisation"] = reg;
+      const auto           loads   = solver.wall_loads();
+      const nlohmann::json summary = output_files::summary(solver, report);
 
       prm.print_parameters(output.file("parameters.prm"),
                            dealii::ParameterHandler::OutputStyle::PRM);
-      write_profile_csv(output.file("profile.csv"), solver.profile(),
-                        axisymmetric);
+      output_files::write_profile_csv(output.file("profile.csv"),
+                                      solver.profile(), axisymmetric);
       if (dim == 2)
         solver.write_vtu(output.file(""));
       std::ofstream(output.file("summary.json")) << summary.dump(2) << '\n';

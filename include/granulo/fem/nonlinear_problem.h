@@ -1,0 +1,104 @@
+#ifndef GRANULO_FEM_NONLINEAR_PROBLEM_H
+#define GRANULO_FEM_NONLINEAR_PROBLEM_H
+
+#include <deal.II/lac/vector.h>
+
+namespace granulo::fem
+{
+  /// Which unknowns a linearised step keeps fixed (Picard half-steps and the
+  /// frozen-stress sub-solves of the continuation predictor and the 1D
+  /// shooting).
+  enum class Frozen
+  {
+    none,        ///< monolithic step in (omega, ln g)
+    omega,       ///< omega fixed: a step of ln g only
+    log_fluidity ///< ln g fixed: a step of omega only
+  };
+
+  /// What the nonlinear strategies (Newton with line search, continuation,
+  /// Picard, the 1D shooting) see of a discretised steady problem: assemble
+  /// a residual and its Jacobian, solve a linearised step, measure a
+  /// residual, and move along the continuation path (non-local amplitude,
+  /// wall speeds, yield-stress regularisation). The strategies never touch
+  /// a mesh or a quadrature; the physics never decides how to iterate.
+  ///
+  /// Vectors are deal.II serial vectors today; the interface names only
+  /// VectorType so that a distributed implementation can swap it.
+  class NonlinearProblem
+  {
+  public:
+    using VectorType = dealii::Vector<double>;
+
+    virtual ~NonlinearProblem() = default;
+
+    /// The current iterate (Dirichlet values applied).
+    virtual VectorType       &solution()       = 0;
+    virtual const VectorType &solution() const = 0;
+    /// Non-local model: unknowns (omega, ln g); local model: omega only.
+    virtual bool nonlocal() const = 0;
+    /// Whether unknown @p i is a value of ln g.
+    virtual bool is_log_fluidity(unsigned int i) const = 0;
+
+    /// Residual R(u) with the homogeneous constraints of an update that keeps
+    /// @p frozen fixed (constrained rows are 0). With @p frozen_stress the
+    /// stress ratio in the fluidity equation is that of the given state
+    /// (mu frozen, the fluidity equation linear in g).
+    virtual void assemble_residual(const VectorType &u,
+                                   Frozen            frozen,
+                                   VectorType       &residual,
+                                   const VectorType *frozen_stress =
+                                     nullptr) const = 0;
+    /// The same and the exact Jacobian, kept for solve_linearised; the
+    /// Jacobian diagonal of the unconstrained rows is recorded for the
+    /// scaled norms when @p record_diagonal.
+    virtual void assemble_jacobian(const VectorType &u,
+                                   Frozen            frozen,
+                                   VectorType       &residual,
+                                   const VectorType *frozen_stress = nullptr,
+                                   bool record_diagonal = true) = 0;
+    /// delta = J^-1 residual with the last assembled Jacobian (constraints
+    /// of @p frozen distributed); false if J is singular.
+    virtual bool solve_linearised(Frozen            frozen,
+                                  const VectorType &residual,
+                                  VectorType       &delta) = 0;
+
+    /// Convergence measure: largest Jacobi-scaled correction, omega relative
+    /// to its local value (see the Tolerance parameter).
+    virtual double residual_norm(const VectorType &residual,
+                                 const VectorType &u) const = 0;
+    /// Globalisation merit: root mean square of the Jacobi-scaled residual,
+    /// omega relative to the wall speed.
+    virtual double merit(const VectorType &residual) const = 0;
+    /// Linear solves (factorisations) so far: the cost measure.
+    virtual unsigned int linear_solves() const = 0;
+
+    /// Continuation path. The non-local amplitude A:
+    virtual double amplitude() const            = 0;
+    virtual void   set_amplitude(double A)      = 0;
+    /// Factor on every prescribed wall speed (1 = the requested problem).
+    virtual double speed_factor() const = 0;
+    /// Set the factor alone (the iterate is not touched).
+    virtual void set_speed_factor(double factor) = 0;
+    /// Set the factor, scaling omega and g of the current iterate by
+    /// @p ratio (keeps the stress field), and reapply the wall values.
+    virtual void rescale_speeds(double new_factor, double ratio) = 0;
+    /// The uniform initial guess at the current speed factor.
+    virtual void set_initial_guess() = 0;
+    /// Wall-speed scale (for the merit) of the current iterate; settable
+    /// so a restart can restore it.
+    virtual double velocity_scale() const          = 0;
+    virtual void   set_velocity_scale(double scale) = 0;
+    /// Mean inertial number of the straight initial profile.
+    virtual double initial_inertial_number() const = 0;
+    /// Gap (or layer thickness) across the shear band [m].
+    virtual double gap() const = 0;
+    /// Local model: inertial number of the yield-stress regularisation.
+    virtual void set_local_regularisation(double I_reg) = 0;
+
+    /// Solver settings every strategy reads.
+    virtual bool line_search() const = 0;
+    virtual bool verbose() const     = 0;
+  };
+} // namespace granulo::fem
+
+#endif

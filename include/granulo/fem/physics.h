@@ -1,0 +1,96 @@
+#ifndef GRANULO_FEM_PHYSICS_H
+#define GRANULO_FEM_PHYSICS_H
+
+#include <deal.II/base/point.h>
+#include <deal.II/base/tensor.h>
+
+#include <granulo/fem/problem_parameters.h>
+
+namespace dealii
+{
+  template <int dim, int spacedim>
+  class DoFHandler;
+  template <int dim, int spacedim>
+  class FiniteElement;
+  template <typename number>
+  class AffineConstraints;
+} // namespace dealii
+
+namespace granulo::fem
+{
+  /// Fields derived from the solution at one point (SI units).
+  struct PointValues
+  {
+    double coordinate; ///< r (axisymmetric) or y (cartesian); 1D only
+    double omega;      ///< angular velocity, or v_x in cartesian scenes
+    double velocity;   ///< v_theta = r omega, or v_x
+    double g;          ///< fluidity gamma_dot / mu
+    double mu;         ///< stress ratio
+    double I;          ///< inertial number
+    double P;          ///< pressure
+    double gamma_dot;  ///< equivalent shear rate
+    double phi;        ///< packing fraction phi(I)
+  };
+
+  /// Component of omega (or v_x) and of h = ln g in the finite element.
+  constexpr unsigned int omega_component = 0;
+  constexpr unsigned int h_component     = 1;
+
+  /// The physics of the steady problem, in one place: the r-weight, the
+  /// pressure field, the residual and exact Jacobian of the weak forms
+  /// (DESIGN section 2) with g = exp(h),
+  ///   R_omega(w)  = int (P/g) s^2 grad(omega).grad(w) dV,
+  ///   R_h(psi)    = int g grad(h).grad(psi) + (g - g_loc(mu, P)) psi / xi^2 dV,
+  /// s = r (axisymmetric) or 1, dV = s dx, mu = s |grad omega| / g;
+  /// the local model has R_omega only, with the regularised viscosity
+  /// eta(gamma_dot, P) of Rheology::local_viscosity in place of P/g; and the
+  /// derived fields (mu, I, gamma_dot, phi) of post-processing.
+  ///
+  /// It holds a reference to the parameters, which the continuation moves
+  /// (non-local amplitude, yield-stress regularisation).
+  template <int dim>
+  class Physics
+  {
+  public:
+    explicit Physics(const ProblemParameters &parameters);
+
+    /// The r-weight s of every integral: r (axisymmetric), 1 (cartesian).
+    /// Cells, faces, residual, Jacobian, torques and output all use it.
+    double radial_weight(const dealii::Point<dim> &p) const;
+
+    /// P = max(P_top + phi rho_s g (H - z), P_floor) with gravity along the
+    /// last coordinate (2D, 1D cartesian); P_top in 1D radial scenes.
+    double pressure(const dealii::Point<dim> &p) const;
+
+    bool nonlocal() const;
+
+    /// Residual (into @p rhs) and, if @p matrix, the exact Jacobian of the
+    /// weak forms at @p u. @p constraints: distributed with them if given,
+    /// plain sums (for reactions and finite-difference tests) if not.
+    /// @p frozen_stress: the stress ratio is that of this state (omega, h),
+    /// the fluidity equation is then linear in g. Loops over locally owned
+    /// cells only. Sets hit_jop_cap.
+    template <typename MatrixType, typename VectorType>
+    void assemble(const dealii::DoFHandler<dim, dim>             &dof_handler,
+                  const dealii::FiniteElement<dim, dim>          &fe,
+                  const VectorType                               &u,
+                  const dealii::AffineConstraints<double>        *constraints,
+                  MatrixType                                     *matrix,
+                  VectorType                                     &rhs,
+                  const VectorType *frozen_stress = nullptr) const;
+
+    /// Derived fields at a point from omega (absolute), grad omega and h.
+    PointValues derive(const dealii::Point<dim>     &x,
+                       double                        omega,
+                       const dealii::Tensor<1, dim> &grad_omega,
+                       double                        h) const;
+
+    /// Whether the last assembly met the Jop cap just below mu_2.
+    mutable bool hit_jop_cap = false;
+
+  private:
+    const ProblemParameters &params;
+  };
+} // namespace granulo::fem
+
+#endif

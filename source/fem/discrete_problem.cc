@@ -1,0 +1,331 @@
+#include <deal.II/base/function.h>
+
+#include <deal.II/dofs/dof_tools.h>
+
+#include <deal.II/fe/fe_q.h>
+
+#include <deal.II/lac/dynamic_sparsity_pattern.h>
+#include <deal.II/lac/sparse_direct.h>
+
+#include <deal.II/numerics/vector_tools.h>
+
+#include <granulo/fem/banded_lu.h>
+#include <granulo/fem/discrete_problem.h>
+
+#include <cmath>
+#include <limits>
+#include <map>
+
+namespace granulo::fem
+{
+  using namespace dealii;
+
+  template <int dim>
+  DiscreteProblem<dim>::DiscreteProblem(ProblemParameters  &parameters,
+                                        const Physics<dim> &physics,
+                                        const Scene<dim>   &scene)
+    : params(parameters)
+    , physics(physics)
+    , scene(scene)
+  {}
+
+  template <int dim>
+  double DiscreteProblem<dim>::rigid_velocity() const
+  {
+    // The equations see only grad omega, so the unknown is the velocity
+    // relative to the wall far from the shear band (outer cylinder; bottom
+    // of a plane-shear layer, where the pressure is highest): the creeping
+    // tail then tends to 0 and keeps relative accuracy, instead of being a
+    // difference of 1e-11 on top of the wall speed.
+    return scene.prescribed_velocity(scene.reference_wall());
+  }
+
+  template <int dim>
+  double DiscreteProblem<dim>::wall_velocity(const unsigned int id) const
+  {
+    return velocity_factor * (scene.prescribed_velocity(id) - rigid_velocity());
+  }
+
+  template <int dim>
+  double DiscreteProblem<dim>::gap() const
+  {
+    const auto g = scene.gap();
+    return g.end - g.start;
+  }
+
+  template <int dim>
+  const AffineConstraints<double> &
+  DiscreteProblem<dim>::constraints(const Frozen frozen) const
+  {
+    switch (frozen)
+      {
+        case Frozen::omega:
+          return frozen_constraints[omega_component];
+        case Frozen::log_fluidity:
+          return frozen_constraints[h_component];
+        default:
+          return update_constraints;
+      }
+  }
+
+  template <int dim>
+  void DiscreteProblem<dim>::setup()
+  {
+    scene.make_grid(triangulation);
+
+    const unsigned int n_components = nonlocal() ? 2 : 1;
+    finite_element = std::make_unique<FESystem<dim>>(
+      FE_Q<dim>(params.discretization.degree), n_components);
+    const auto &fe = *finite_element;
+    dof_handler.reinit(triangulation);
+    dof_handler.distribute_dofs(fe);
+
+    const FEValuesExtractors::Scalar omega(omega_component);
+    update_constraints.clear();
+    for (const auto &w : scene.walls())
+      {
+        DoFTools::make_zero_boundary_constraints(dof_handler, w.second,
+                                                 update_constraints,
+                                                 fe.component_mask(omega));
+        if (nonlocal() && params.boundary.fluidity_condition ==
+                            BoundaryParameters::FluidityCondition::prescribed)
+          DoFTools::make_zero_boundary_constraints(
+            dof_handler, w.second, update_constraints,
+            fe.component_mask(FEValuesExtractors::Scalar(h_component)));
+      }
+    update_constraints.close();
+
+    frozen_constraints.clear();
+    frozen_constraints.resize(n_components);
+    for (unsigned int c = 0; c < n_components; ++c)
+      {
+        frozen_constraints[c].copy_from(update_constraints);
+        const IndexSet frozen = DoFTools::extract_dofs(
+          dof_handler, fe.component_mask(FEValuesExtractors::Scalar(c)));
+        for (const auto i : frozen)
+          if (!frozen_constraints[c].is_constrained(i))
+            frozen_constraints[c].add_line(i);
+        frozen_constraints[c].close();
+      }
+
+    is_h_dof.clear();
+    if (nonlocal())
+      {
+        is_h_dof.assign(dof_handler.n_dofs(), false);
+        for (const auto i : DoFTools::extract_dofs(
+               dof_handler,
+               fe.component_mask(FEValuesExtractors::Scalar(h_component))))
+          is_h_dof[i] = true;
+      }
+
+    DynamicSparsityPattern dsp(dof_handler.n_dofs());
+    DoFTools::make_sparsity_pattern(dof_handler, dsp);
+    sparsity_pattern.copy_from(dsp);
+    system_matrix.reinit(sparsity_pattern);
+    // 1D: the cell-wise numbering gives a narrow band (about two cells'
+    // unknowns), where a banded LU is several times cheaper than UMFPACK.
+    banded = sparsity_pattern.bandwidth() <= 64;
+    current.reinit(dof_handler.n_dofs());
+    residual.reinit(dof_handler.n_dofs());
+    jacobian_diagonal.reinit(dof_handler.n_dofs());
+  }
+
+  template <int dim>
+  void DiscreteProblem<dim>::apply_boundary_values(VectorType &u) const
+  {
+    const unsigned int n_components = finite_element->n_components();
+    for (const auto &w : scene.walls())
+      {
+        Vector<double> values(n_components);
+        values[omega_component] = wall_velocity(w.second);
+        std::vector<bool> mask(n_components, false);
+        mask[omega_component] = true;
+        if (nonlocal() && params.boundary.fluidity_condition ==
+                            BoundaryParameters::FluidityCondition::prescribed)
+          {
+            values[h_component] = std::log(params.boundary.wall_fluidity);
+            mask[h_component]   = true;
+          }
+        std::map<types::global_dof_index, double> boundary_values;
+        VectorTools::interpolate_boundary_values(
+          dof_handler, w.second, Functions::ConstantFunction<dim>(values),
+          boundary_values, ComponentMask(mask));
+        for (const auto &bv : boundary_values)
+          u[bv.first] = bv.second;
+      }
+  }
+
+  template <int dim>
+  void DiscreteProblem<dim>::set_initial_guess()
+  {
+    const auto         gap  = scene.gap();
+    const double       a    = gap.start;
+    const double       b    = gap.end;
+    const double       u_a  = wall_velocity(gap.start_wall);
+    const double       u_b  = wall_velocity(gap.end_wall);
+    const unsigned int axis = gap.axis;
+
+    wall_speed_scale = std::max(std::abs(u_a), std::abs(u_b));
+    if (wall_speed_scale == 0)
+      wall_speed_scale = 1.;
+
+    // Shear rate of the straight profile between the walls, and the
+    // uniform fluidity that carries it with mu(I) at the mean pressure.
+    const double s_mid     = physics.radial_weight(gap.centre);
+    const double gamma_dot = s_mid * std::abs(u_b - u_a) / (b - a);
+    const double C =
+      params.rheology.inverse_time_scale(physics.pressure(gap.centre));
+    initial_I            = std::max(gamma_dot / C, 1e-12);
+    const double I_guess = std::max(gamma_dot / C, 1e-8);
+    const double g_guess = C * I_guess / params.rheology.mu_of_I(I_guess);
+
+    const unsigned int n_components = finite_element->n_components();
+    class InitialGuess : public Function<dim>
+    {
+    public:
+      InitialGuess(unsigned int n, unsigned int axis, double a, double b,
+                   double u_a, double u_b, double log_g)
+        : Function<dim>(n), axis(axis), a(a), b(b), u_a(u_a), u_b(u_b),
+          log_g(log_g)
+      {}
+      double value(const Point<dim> &p, const unsigned int c) const override
+      {
+        if (c == omega_component)
+          return u_a + (u_b - u_a) * (p[axis] - a) / (b - a);
+        return log_g;
+      }
+
+    private:
+      unsigned int axis;
+      double       a, b, u_a, u_b, log_g;
+    };
+    VectorTools::interpolate(dof_handler,
+                             InitialGuess(n_components, axis, a, b, u_a, u_b,
+                                          std::log(g_guess)),
+                             current);
+    apply_boundary_values(current);
+  }
+
+  template <int dim>
+  void DiscreteProblem<dim>::rescale_speeds(const double new_factor,
+                                            const double ratio)
+  {
+    velocity_factor = new_factor;
+    for (unsigned int i = 0; i < current.size(); ++i)
+      if (is_log_fluidity(i))
+        current[i] += std::log(ratio);
+      else
+        current[i] *= ratio;
+    wall_speed_scale *= ratio;
+    apply_boundary_values(current);
+  }
+
+  template <int dim>
+  void DiscreteProblem<dim>::assemble_residual(const VectorType &u,
+                                               const Frozen      frozen,
+                                               VectorType       &R,
+                                               const VectorType *frozen_stress) const
+  {
+    physics.template assemble<SparseMatrix<double>>(dof_handler,
+                                                    *finite_element, u,
+                                                    &constraints(frozen),
+                                                    nullptr, R, frozen_stress);
+  }
+
+  template <int dim>
+  void DiscreteProblem<dim>::assemble_jacobian(const VectorType &u,
+                                               const Frozen      frozen,
+                                               VectorType       &R,
+                                               const VectorType *frozen_stress,
+                                               const bool record_diagonal)
+  {
+    const auto &c = constraints(frozen);
+    physics.assemble(dof_handler, *finite_element, u, &c, &system_matrix, R,
+                     frozen_stress);
+    if (record_diagonal)
+      for (unsigned int i = 0; i < u.size(); ++i)
+        if (!c.is_constrained(i))
+          jacobian_diagonal[i] = system_matrix.diag_element(i);
+  }
+
+  template <int dim>
+  double DiscreteProblem<dim>::residual_norm(const VectorType &R,
+                                             const VectorType &u) const
+  {
+    // Each residual entry divided by its Jacobian diagonal is the size of
+    // the Jacobi correction of that unknown; for omega it is taken relative
+    // to the local value, so that creeping tails are converged in relative
+    // terms (floor 1e-14 of the wall speed), for h = ln g it is already
+    // relative.
+    double norm = 0;
+    for (unsigned int i = 0; i < R.size(); ++i)
+      {
+        if (R[i] == 0)
+          continue;
+        const double D = std::abs(jacobian_diagonal[i]);
+        if (!std::isfinite(R[i]) || D == 0)
+          return std::numeric_limits<double>::infinity();
+        double scale = 1.;
+        if (!is_h_dof.empty() && !is_h_dof[i])
+          scale = std::max(std::abs(u[i]), 1e-14 * wall_speed_scale);
+        norm = std::max(norm, std::abs(R[i]) / (D * scale));
+      }
+    return norm;
+  }
+
+  template <int dim>
+  double DiscreteProblem<dim>::merit(const VectorType &R) const
+  {
+    // Globalisation merit: Jacobi-scaled residual with omega measured
+    // against the wall speed (absolute), so that the not yet converged
+    // tail does not dominate the early iterations.
+    double sum = 0;
+    for (unsigned int i = 0; i < R.size(); ++i)
+      {
+        if (R[i] == 0)
+          continue;
+        const double D = std::abs(jacobian_diagonal[i]);
+        if (!std::isfinite(R[i]) || D == 0)
+          return std::numeric_limits<double>::infinity();
+        const double scale =
+          (!is_h_dof.empty() && is_h_dof[i]) ? 1. : wall_speed_scale;
+        const double x = R[i] / (D * scale);
+        sum += x * x;
+      }
+    return std::sqrt(sum / R.size());
+  }
+
+  template <int dim>
+  bool DiscreteProblem<dim>::solve_linearised(const Frozen      frozen,
+                                              const VectorType &R,
+                                              VectorType       &delta)
+  {
+    const auto &c = constraints(frozen);
+    if (banded)
+      {
+        BandedLU lu;
+        if (!lu.factorize(system_matrix))
+          return false; // singular
+        ++n_linear_solves;
+        lu.solve(delta, R);
+        c.distribute(delta);
+        return true;
+      }
+    SparseDirectUMFPACK direct;
+    try
+      {
+        direct.initialize(system_matrix);
+      }
+    catch (const ExceptionBase &)
+      {
+        return false; // singular
+      }
+    ++n_linear_solves;
+    direct.vmult(delta, R);
+    c.distribute(delta);
+    return true;
+  }
+
+  template class DiscreteProblem<1>;
+  template class DiscreteProblem<2>;
+} // namespace granulo::fem

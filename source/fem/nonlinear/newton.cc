@@ -1,0 +1,125 @@
+#include <granulo/fem/newton.h>
+
+#include <cmath>
+#include <iomanip>
+#include <iostream>
+#include <limits>
+
+namespace granulo::fem::newton
+{
+  namespace
+  {
+    bool finite(const NonlinearProblem::VectorType &v)
+    {
+      for (const double x : v)
+        if (!std::isfinite(x))
+          return false;
+      return true;
+    }
+  } // namespace
+
+  double step(NonlinearProblem &problem,
+              const Frozen      frozen,
+              const double      tolerance,
+              double           &norm)
+  {
+    using VectorType   = NonlinearProblem::VectorType;
+    VectorType &solution = problem.solution();
+    VectorType  residual(solution.size());
+    problem.assemble_jacobian(solution, frozen, residual);
+    norm = problem.residual_norm(residual, solution);
+    if (norm < tolerance)
+      return 0.;
+
+    VectorType delta(solution.size());
+    if (!problem.solve_linearised(frozen, residual, delta))
+      return -1.;
+
+    const double merit0 = problem.merit(residual);
+    // Backtracking (Armijo) on the scaled residual; if no step length gives
+    // a decrease, the one with the smallest residual is taken (a
+    // non-monotone step, which lets the iteration move the yield point
+    // across the kink of g_loc).
+    VectorType trial(solution.size()), R_trial(solution.size()),
+      scaled_delta(solution.size());
+    double best_alpha = 0., best_norm = std::numeric_limits<double>::infinity();
+    double alpha = 1.;
+    for (unsigned int k = 0; k < 12; ++k, alpha *= 0.5)
+      {
+        scaled_delta.equ(alpha, delta);
+        trial = solution;
+        trial -= scaled_delta;
+        if (!finite(trial))
+          continue;
+        problem.assemble_residual(trial, frozen, R_trial);
+        const double n = problem.merit(R_trial);
+        if (n < best_norm)
+          {
+            best_norm  = n;
+            best_alpha = alpha;
+          }
+        // The root mean square merit reaches round-off while the relative
+        // residual of small omega values can still fall: a step that
+        // decreases either is accepted.
+        if (!problem.line_search() || n <= (1. - 1e-4 * alpha) * merit0 ||
+            problem.residual_norm(R_trial, trial) <=
+              (1. - 1e-4 * alpha) * norm)
+          {
+            best_alpha = alpha;
+            break;
+          }
+      }
+    if (best_alpha == 0.)
+      return -1.;
+    scaled_delta.equ(best_alpha, delta);
+    solution -= scaled_delta;
+    return best_alpha;
+  }
+
+  SolveReport iterate(NonlinearProblem  &problem,
+                      const double       tolerance,
+                      const unsigned int max_iterations,
+                      const bool         give_up_when_stalled)
+  {
+    // Tiny line-search steps in a row: the iterate is stuck far from the
+    // solution, and the remaining budget would be spent without progress.
+    constexpr double       tiny_step        = 1. / 64;
+    constexpr unsigned int stalled_in_a_row = 4;
+    unsigned int           tiny_steps       = 0;
+    SolveReport            report;
+    double                 norm = 0;
+    for (unsigned int it = 0;; ++it)
+      {
+        const double alpha = step(problem, Frozen::none,
+                                  it < max_iterations ? tolerance : 1e300, norm);
+        report.residual_history.push_back(norm);
+        if (problem.verbose())
+          {
+            std::cout << "  Newton iteration " << std::setw(2) << it
+                      << ": residual " << std::scientific
+                      << std::setprecision(3) << norm;
+            if (alpha > 0)
+              std::cout << "  step " << std::defaultfloat << alpha;
+            std::cout << std::endl;
+          }
+        if (alpha <= 0)
+          break;
+        report.step_lengths.push_back(alpha);
+        report.iterations = it + 1;
+        tiny_steps        = alpha < tiny_step ? tiny_steps + 1 : 0;
+        if (give_up_when_stalled && tiny_steps == stalled_in_a_row)
+          {
+            report.failure_reason =
+              "Newton stalled: " + std::to_string(stalled_in_a_row) +
+              " line-search steps below " + format_number(tiny_step) +
+              " in a row (last residual " + format_number(norm) + ")";
+            return report;
+          }
+      }
+    report.converged = norm < tolerance;
+    if (!report.converged)
+      report.failure_reason = not_converged("Newton", "iterations", tolerance,
+                                            max_iterations, norm);
+    return report;
+  }
+} // namespace granulo::fem::newton

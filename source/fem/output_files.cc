@@ -1,0 +1,107 @@
+#include <granulo/fem/output_files.h>
+
+#include <nlohmann/json.hpp>
+
+#include <fstream>
+#include <iomanip>
+
+namespace granulo::fem::output_files
+{
+  void write_profile_csv(const std::string              &file,
+                         const std::vector<PointValues> &profile,
+                         const bool                      axisymmetric)
+  {
+    std::ofstream out(file);
+    out << std::setprecision(12);
+    out << (axisymmetric ? "r,omega,v_theta" : "y,v_x")
+        << ",g,mu,I,P,gamma_dot,phi\n";
+    for (const auto &v : profile)
+      {
+        out << v.coordinate << ',' << v.omega;
+        if (axisymmetric)
+          out << ',' << v.velocity;
+        out << ',' << v.g << ',' << v.mu << ',' << v.I << ',' << v.P << ','
+            << v.gamma_dot << ',' << v.phi << '\n';
+      }
+  }
+
+  namespace
+  {
+    template <int dim>
+    nlohmann::json wall_stress_ratios(const SteadySolver<dim> &solver)
+    {
+      nlohmann::json mu;
+      if constexpr (dim == 1)
+        {
+          const auto &g      = solver.parameters().geometry;
+          const bool  planar = g.type == GeometryParameters::Type::plane_shear;
+          const double a     = planar ? 0. : g.inner_radius;
+          const double b     = planar ? g.height : g.outer_radius;
+          const auto   walls = solver.walls();
+          mu[walls[0].first] = solver.point_values(dealii::Point<1>(a)).mu;
+          mu[walls[1].first] = solver.point_values(dealii::Point<1>(b)).mu;
+        }
+      else
+        {
+          const auto  &g = solver.parameters().geometry;
+          const double z = 0.5 * g.height;
+          mu["inner"] =
+            solver.point_values(dealii::Point<2>(g.inner_radius, z)).mu;
+          mu["outer"] =
+            solver.point_values(dealii::Point<2>(g.outer_radius, z)).mu;
+        }
+      return mu;
+    }
+  } // namespace
+
+  template <int dim>
+  nlohmann::json summary(const SteadySolver<dim> &solver,
+                         const SolveReport       &report)
+  {
+    const auto &p = solver.parameters();
+    const bool  axisymmetric =
+      p.coordinate_system == CoordinateSystem::axisymmetric;
+    const auto loads = solver.wall_loads();
+
+    nlohmann::json summary;
+    summary["converged"]         = report.converged;
+    summary["newton_iterations"] = report.iterations;
+    summary["nonlinear_method"] =
+      p.solver.method == NonlinearSolverParameters::Method::picard &&
+          solver.nonlocal() ?
+        "picard" :
+        "newton";
+    summary["residual_history"] = report.residual_history;
+    summary["step_lengths"]     = report.step_lengths;
+    summary["n_dofs"]           = solver.n_dofs();
+    summary["linear_solves"]    = report.linear_solves;
+    if (solver.nonlocal())
+      summary["stress_level_shooting"] = {
+        {"used", report.from_shooting},
+        {"speed_evaluations", report.shooting_evaluations}};
+    summary["wall_time_s"] = report.wall_time_s;
+    summary["model"]       = p.rheology.model_name();
+    summary["local_law"]   = p.rheology.law_name();
+    summary[axisymmetric ? "torques" : "wall_shear_stress"] = loads;
+    summary["torque_units"] =
+      axisymmetric ? (dim == 1 ? "N m per m of height" : "N m") : "Pa";
+    summary["mu_wall"] = wall_stress_ratios(solver);
+    nlohmann::json reg;
+    if (solver.nonlocal())
+      {
+        reg["stress_ratio_smoothing"] = p.rheology.stress_ratio_smoothing;
+        if (p.rheology.law == Rheology::Law::jop)
+          reg["jop_cap"] = p.rheology.jop_cap;
+      }
+    else
+      {
+        reg["local_regularisation_I"] = p.rheology.local_regularisation;
+        reg["continuation_stages"]    = report.continuation_stages;
+      }
+    summary["regularisation"] = reg;
+    return summary;
+  }
+
+  template nlohmann::json summary(const SteadySolver<1> &, const SolveReport &);
+  template nlohmann::json summary(const SteadySolver<2> &, const SolveReport &);
+} // namespace granulo::fem::output_files

@@ -1,0 +1,307 @@
+#include <deal.II/base/quadrature_lib.h>
+
+#include <deal.II/dofs/dof_handler.h>
+
+#include <deal.II/fe/fe_values.h>
+
+#include <deal.II/lac/affine_constraints.h>
+#include <deal.II/lac/sparse_matrix.h>
+#include <deal.II/lac/vector.h>
+
+#include <granulo/fem/physics.h>
+
+#include <algorithm>
+#include <cmath>
+
+namespace granulo::fem
+{
+  using namespace dealii;
+
+  namespace
+  {
+    /// mu = sqrt((s |grad omega| / g)^2 + delta^2): delta keeps d mu / d grad
+    /// omega smooth where grad omega = 0 (rigid rotation); its effect on mu
+    /// is below delta^2 / (2 mu) ~ 1e-24 wherever mu matters.
+    constexpr double mu_smoothing = 1e-12;
+  } // namespace
+
+  template <int dim>
+  Physics<dim>::Physics(const ProblemParameters &parameters)
+    : params(parameters)
+  {}
+
+  template <int dim>
+  bool Physics<dim>::nonlocal() const
+  {
+    return params.rheology.model == Rheology::Model::nonlocal;
+  }
+
+  template <int dim>
+  double Physics<dim>::radial_weight(const Point<dim> &p) const
+  {
+    return params.coordinate_system == CoordinateSystem::axisymmetric ? p[0] :
+                                                                        1.;
+  }
+
+  template <int dim>
+  double Physics<dim>::pressure(const Point<dim> &p) const
+  {
+    const auto  &L = params.loading;
+    const double H = params.geometry.height;
+    double       P = L.confining_pressure;
+    const bool   vertical_axis =
+      params.coordinate_system == CoordinateSystem::cartesian || dim == 2;
+    if (L.gravity > 0 && vertical_axis)
+      P += params.material.solid_fraction * params.material.grain_density *
+           L.gravity * (H - p[dim - 1]);
+    return std::max(P, L.pressure_floor);
+  }
+
+  template <int dim>
+  template <typename MatrixType, typename VectorType>
+  void Physics<dim>::assemble(const DoFHandler<dim>           &dof_handler,
+                              const FiniteElement<dim>        &fe_base,
+                              const VectorType                &u,
+                              const AffineConstraints<double> *constraints,
+                              MatrixType                      *matrix,
+                              VectorType                      &rhs,
+                              const VectorType *frozen_stress_ratio) const
+  {
+    const FiniteElement<dim> *fe = &fe_base;
+    const Rheology    &rh = params.rheology;
+    const QGauss<dim>  quadrature(fe->degree + 2);
+    FEValues<dim>      fe_values(*fe, quadrature,
+                            update_values | update_gradients |
+                              update_quadrature_points | update_JxW_values);
+    const unsigned int dofs_per_cell = fe->n_dofs_per_cell();
+    const unsigned int n_q           = quadrature.size();
+    FullMatrix<double> cell_matrix(dofs_per_cell, dofs_per_cell);
+    Vector<double>     cell_rhs(dofs_per_cell);
+    std::vector<types::global_dof_index> dof_indices(dofs_per_cell);
+
+    const FEValuesExtractors::Scalar omega(omega_component);
+    const FEValuesExtractors::Scalar h(h_component);
+    std::vector<Tensor<1, dim>>      grad_omega(n_q), grad_h(n_q);
+    std::vector<double>              h_values(n_q);
+    std::vector<Tensor<1, dim>>      frozen_grad_omega(n_q);
+    std::vector<double>              frozen_h(n_q);
+    const double mu_cap = rh.mu_2 - rh.jop_cap * (rh.mu_2 - rh.mu_s);
+    hit_jop_cap         = false;
+
+    if (matrix)
+      *matrix = 0;
+    rhs = 0;
+
+    for (const auto &cell : dof_handler.active_cell_iterators())
+      {
+        if (!cell->is_locally_owned())
+          continue;
+        fe_values.reinit(cell);
+        cell->get_dof_indices(dof_indices);
+        cell_matrix = 0;
+        cell_rhs    = 0;
+        fe_values[omega].get_function_gradients(u, grad_omega);
+        if (nonlocal())
+          {
+            fe_values[h].get_function_values(u, h_values);
+            fe_values[h].get_function_gradients(u, grad_h);
+            if (frozen_stress_ratio)
+              {
+                fe_values[omega].get_function_gradients(*frozen_stress_ratio,
+                                                        frozen_grad_omega);
+                fe_values[h].get_function_values(*frozen_stress_ratio,
+                                                 frozen_h);
+              }
+          }
+
+        for (unsigned int q = 0; q < n_q; ++q)
+          {
+            const Point<dim> &x  = fe_values.quadrature_point(q);
+            const double      s  = radial_weight(x);
+            const double      dV = fe_values.JxW(q) * s;
+            const double      P  = pressure(x);
+            const double      s2 = s * s;
+
+            if (!nonlocal())
+              {
+                const double norm_grad = grad_omega[q].norm();
+                const double gamma_dot = s * norm_grad;
+                const auto   eta       = rh.local_viscosity(gamma_dot, P);
+                const Tensor<1, dim> dgamma_dgrad =
+                  norm_grad > 0 ? s * grad_omega[q] / norm_grad :
+                                  Tensor<1, dim>();
+                for (unsigned int i = 0; i < dofs_per_cell; ++i)
+                  {
+                    const Tensor<1, dim> grad_w =
+                      fe_values[omega].gradient(i, q);
+                    const double flux_w = grad_omega[q] * grad_w;
+                    cell_rhs(i) += eta.value * s2 * flux_w * dV;
+                    if (matrix)
+                      for (unsigned int j = 0; j < dofs_per_cell; ++j)
+                        {
+                          const Tensor<1, dim> grad_phi =
+                            fe_values[omega].gradient(j, q);
+                          cell_matrix(i, j) +=
+                            (eta.value * s2 * (grad_phi * grad_w) +
+                             eta.derivative * s2 * flux_w *
+                               (dgamma_dgrad * grad_phi)) *
+                            dV;
+                        }
+                  }
+                continue;
+              }
+
+            const double g     = std::exp(h_values[q]);
+            const double inv_g = 1. / g;
+            double       mu;
+            Tensor<1, dim> dmu_dgrad;
+            double         dmu_dh = 0.;
+            if (frozen_stress_ratio)
+              {
+                const double a = s * frozen_grad_omega[q].norm() *
+                                 std::exp(-frozen_h[q]);
+                mu = std::sqrt(a * a + mu_smoothing * mu_smoothing);
+              }
+            else
+              {
+                const double a = s * grad_omega[q].norm() * inv_g;
+                mu        = std::sqrt(a * a + mu_smoothing * mu_smoothing);
+                dmu_dgrad = (s2 * inv_g * inv_g / mu) * grad_omega[q];
+                dmu_dh    = -a * a / mu;
+              }
+            if (rh.law == Rheology::Law::jop && mu > mu_cap)
+              hit_jop_cap = true;
+
+            const auto   G     = rh.local_fluidity(mu, P);
+            const auto   K     = rh.inverse_xi_squared(mu);
+            const double viscosity = P * inv_g * s2;
+            // d/dmu of (g - G) K at fixed g
+            const double dsource_dmu = -G.derivative * K.value +
+                                       (g - G.value) * K.derivative;
+
+            for (unsigned int i = 0; i < dofs_per_cell; ++i)
+              {
+                const unsigned int ci = fe->system_to_component_index(i).first;
+                if (ci == omega_component)
+                  {
+                    const Tensor<1, dim> grad_w = fe_values[omega].gradient(i, q);
+                    const double         flux_w = grad_omega[q] * grad_w;
+                    cell_rhs(i) += viscosity * flux_w * dV;
+                    if (matrix)
+                      for (unsigned int j = 0; j < dofs_per_cell; ++j)
+                        {
+                          const unsigned int cj =
+                            fe->system_to_component_index(j).first;
+                          if (cj == omega_component)
+                            cell_matrix(i, j) +=
+                              viscosity *
+                              (fe_values[omega].gradient(j, q) * grad_w) * dV;
+                          else
+                            cell_matrix(i, j) += -viscosity * flux_w *
+                                                 fe_values[h].value(j, q) * dV;
+                        }
+                  }
+                else
+                  {
+                    const double         psi      = fe_values[h].value(i, q);
+                    const Tensor<1, dim> grad_psi = fe_values[h].gradient(i, q);
+                    const double         flux_psi = grad_h[q] * grad_psi;
+                    cell_rhs(i) +=
+                      (g * flux_psi + (g - G.value) * K.value * psi) * dV;
+                    if (matrix)
+                      for (unsigned int j = 0; j < dofs_per_cell; ++j)
+                        {
+                          const unsigned int cj =
+                            fe->system_to_component_index(j).first;
+                          if (cj == h_component)
+                            {
+                              const double phi = fe_values[h].value(j, q);
+                              cell_matrix(i, j) +=
+                                (g * phi * flux_psi +
+                                 g * (fe_values[h].gradient(j, q) * grad_psi) +
+                                 (g * phi * K.value +
+                                  dsource_dmu * dmu_dh * phi) *
+                                   psi) *
+                                dV;
+                            }
+                          else
+                            cell_matrix(i, j) +=
+                              dsource_dmu *
+                              (dmu_dgrad * fe_values[omega].gradient(j, q)) *
+                              psi * dV;
+                        }
+                  }
+              }
+          }
+
+        if (constraints)
+          {
+            if (matrix)
+              constraints->distribute_local_to_global(cell_matrix, cell_rhs,
+                                                      dof_indices, *matrix,
+                                                      rhs);
+            else
+              constraints->distribute_local_to_global(cell_rhs, dof_indices,
+                                                      rhs);
+          }
+        else
+          {
+            for (unsigned int i = 0; i < dofs_per_cell; ++i)
+              {
+                rhs(dof_indices[i]) += cell_rhs(i);
+                if (matrix)
+                  for (unsigned int j = 0; j < dofs_per_cell; ++j)
+                    matrix->add(dof_indices[i], dof_indices[j],
+                                cell_matrix(i, j));
+              }
+          }
+      }
+  }
+
+  template <int dim>
+  PointValues Physics<dim>::derive(const Point<dim>     &x,
+                                   const double          omega,
+                                   const Tensor<1, dim> &grad_omega,
+                                   const double          h) const
+  {
+    const Rheology &rh = params.rheology;
+    const double    s  = radial_weight(x);
+    const double    P  = pressure(x);
+    PointValues     v;
+    v.coordinate = x[0];
+    v.omega      = omega;
+    v.velocity   = s * omega;
+    v.P          = P;
+    v.gamma_dot  = s * grad_omega.norm();
+    v.I          = v.gamma_dot / rh.inverse_time_scale(P);
+    if (nonlocal())
+      {
+        v.g  = std::exp(h);
+        v.mu = v.gamma_dot / v.g;
+      }
+    else
+      {
+        v.mu = rh.local_viscosity(v.gamma_dot, P).value * v.gamma_dot / P;
+        v.g  = v.mu > 0 ? v.gamma_dot / v.mu : 0.;
+      }
+    v.phi = rh.packing_fraction(v.I);
+    return v;
+  }
+
+  template class Physics<1>;
+  template class Physics<2>;
+  template void Physics<1>::assemble(const DoFHandler<1> &,
+                                     const FiniteElement<1> &,
+                                     const Vector<double> &,
+                                     const AffineConstraints<double> *,
+                                     SparseMatrix<double> *,
+                                     Vector<double> &,
+                                     const Vector<double> *) const;
+  template void Physics<2>::assemble(const DoFHandler<2> &,
+                                     const FiniteElement<2> &,
+                                     const Vector<double> &,
+                                     const AffineConstraints<double> *,
+                                     SparseMatrix<double> *,
+                                     Vector<double> &,
+                                     const Vector<double> *) const;
+} // namespace granulo::fem

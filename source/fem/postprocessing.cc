@@ -1,0 +1,173 @@
+#include <deal.II/base/quadrature_lib.h>
+
+#include <deal.II/dofs/dof_tools.h>
+
+#include <deal.II/fe/fe_values.h>
+#include <deal.II/fe/mapping_q1.h>
+
+#include <deal.II/numerics/data_out.h>
+#include <deal.II/numerics/vector_tools.h>
+
+#include <granulo/fem/postprocessing.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+
+namespace granulo::fem::postprocessing
+{
+  using namespace dealii;
+
+  template <int dim>
+  std::map<std::string, double> wall_loads(const DiscreteProblem<dim> &problem)
+  {
+    const auto &params = problem.parameters();
+    const auto &fe     = problem.fe();
+    Vector<double> R(problem.dofs().n_dofs());
+    problem.physics_of().template assemble<SparseMatrix<double>>(
+      problem.dofs(), fe, problem.solution(), nullptr, nullptr, R);
+    const FEValuesExtractors::Scalar omega(omega_component);
+    const double factor =
+      params.coordinate_system == CoordinateSystem::axisymmetric ? 2. * M_PI :
+                                                                   1.;
+    std::map<std::string, double> loads;
+    for (const auto &w : problem.scene_of().walls())
+      {
+        const IndexSet wall_dofs = DoFTools::extract_boundary_dofs(
+          problem.dofs(), fe.component_mask(omega),
+          {types::boundary_id(w.second)});
+        double sum = 0;
+        for (const auto i : wall_dofs)
+          sum += R[i];
+        loads[w.first] = factor * sum;
+      }
+    return loads;
+  }
+
+  template <int dim>
+  PointValues point_values(const DiscreteProblem<dim> &problem,
+                           const Point<dim>           &p)
+  {
+    const auto          &fe = problem.fe();
+    const MappingQ1<dim> mapping;
+    Vector<double>       values(fe.n_components());
+    VectorTools::point_value(mapping, problem.dofs(), problem.solution(), p,
+                             values);
+    std::vector<Tensor<1, dim>> gradients(fe.n_components());
+    VectorTools::point_gradient(mapping, problem.dofs(), problem.solution(), p,
+                                gradients);
+    return problem.physics_of().derive(
+      p, values[omega_component] + problem.rigid_velocity(),
+      gradients[omega_component], problem.nonlocal() ? values[h_component] : 0.);
+  }
+
+  template <int dim>
+  std::vector<PointValues> profile(const DiscreteProblem<dim> &problem)
+  {
+    const auto &fe       = problem.fe();
+    const auto &solution = problem.solution();
+    const bool  nonlocal = problem.nonlocal();
+    std::vector<std::pair<double, PointValues>> samples;
+    const unsigned int p = fe.degree;
+    const FEValuesExtractors::Scalar omega(omega_component);
+    const FEValuesExtractors::Scalar h(h_component);
+
+    auto collect = [&](auto &fe_values, unsigned int n) {
+      std::vector<double>         omega_values(n), h_values(n, 0.);
+      std::vector<Tensor<1, dim>> grad_omega(n);
+      fe_values[omega].get_function_values(solution, omega_values);
+      fe_values[omega].get_function_gradients(solution, grad_omega);
+      if (nonlocal)
+        fe_values[h].get_function_values(solution, h_values);
+      for (unsigned int q = 0; q < n; ++q)
+        {
+          const Point<dim> &x = fe_values.quadrature_point(q);
+          samples.emplace_back(
+            x[0], problem.physics_of().derive(
+                    x, omega_values[q] + problem.rigid_velocity(),
+                    grad_omega[q], h_values[q]));
+        }
+    };
+
+    if constexpr (dim == 1)
+      {
+        const QIterated<dim> points(QTrapezoid<1>(), p);
+        FEValues<dim>        fe_values(fe, points,
+                                update_values | update_gradients |
+                                  update_quadrature_points);
+        for (const auto &cell : problem.dofs().active_cell_iterators())
+          {
+            fe_values.reinit(cell);
+            collect(fe_values, points.size());
+          }
+      }
+    else
+      {
+        const unsigned int       boundary = problem.scene_of().profile_boundary();
+        const QIterated<dim - 1> points(QTrapezoid<1>(), p);
+        FEFaceValues<dim>        fe_values(fe, points,
+                                    update_values | update_gradients |
+                                      update_quadrature_points);
+        for (const auto &cell : problem.dofs().active_cell_iterators())
+          for (const auto f : cell->face_indices())
+            if (cell->face(f)->at_boundary() &&
+                cell->face(f)->boundary_id() == boundary)
+              {
+                fe_values.reinit(cell, f);
+                collect(fe_values, points.size());
+              }
+      }
+
+    // Order along the coordinate and drop the duplicates at shared vertices
+    // (gradients there are one-sided; the first one is kept).
+    std::stable_sort(samples.begin(), samples.end(),
+                     [](const auto &a, const auto &b) { return a.first < b.first; });
+    std::vector<PointValues> result;
+    if (samples.empty())
+      return result;
+    const double length = samples.back().first - samples.front().first;
+    for (const auto &s : samples)
+      if (result.empty() ||
+          s.first - result.back().coordinate > 1e-12 * length)
+        result.push_back(s.second);
+    return result;
+  }
+
+  template <int dim>
+  void write_vtu(const DiscreteProblem<dim> &problem, const std::string &directory)
+  {
+    const auto  &params = problem.parameters();
+    const auto  &fe     = problem.fe();
+    DataOut<dim> data_out;
+    data_out.attach_dof_handler(problem.dofs());
+    std::vector<std::string> names = {params.coordinate_system ==
+                                          CoordinateSystem::axisymmetric ?
+                                        "omega" :
+                                        "v_x"};
+    if (problem.nonlocal())
+      names.push_back("log_g");
+    Vector<double> absolute = problem.solution();
+    for (const auto i : DoFTools::extract_dofs(
+           problem.dofs(),
+           fe.component_mask(FEValuesExtractors::Scalar(omega_component))))
+      absolute[i] += problem.rigid_velocity();
+    data_out.add_data_vector(absolute, names);
+    data_out.build_patches(fe.degree);
+    const std::string vtu = "solution.vtu";
+    std::ofstream     out(directory + "/" + vtu);
+    data_out.write_vtu(out);
+    std::ofstream pvd(directory + "/solution.pvd");
+    DataOutBase::write_pvd_record(pvd, {{0., vtu}});
+  }
+
+#define GRANULO_INSTANTIATE(dim)                                              \
+  template std::map<std::string, double> wall_loads(                         \
+    const DiscreteProblem<dim> &);                                            \
+  template PointValues point_values(const DiscreteProblem<dim> &,             \
+                                    const Point<dim> &);                      \
+  template std::vector<PointValues> profile(const DiscreteProblem<dim> &);    \
+  template void write_vtu(const DiscreteProblem<dim> &, const std::string &);
+  GRANULO_INSTANTIATE(1)
+  GRANULO_INSTANTIATE(2)
+#undef GRANULO_INSTANTIATE
+} // namespace granulo::fem::postprocessing
