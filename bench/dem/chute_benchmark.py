@@ -86,6 +86,7 @@ def thesis(threads):
     restarted run over the next thesis-steps."""
     prm = os.path.join(root, "prm", "dem-thesis.prm")
     common = ["--set", "Output/Snapshot interval=0", "--set", "Checkpoint/Interval=0",
+              "--set", "Integration/Preparation strain=0",
               "--set", "Checkpoint/File=" + os.path.join(work, "thesis.checkpoint")]
     out = os.path.join(work, "granulo-%d" % threads)
     subprocess.run([granulo, "dem", prm, "--set", "Integration/Number of steps=%d" % (2 * args.thesis_steps),

@@ -81,7 +81,15 @@ namespace granulo::dem
     prm.declare_entry("Neighbor skin", "0.1", Double(0),
                       "Verlet skin as a fraction of the largest diameter (>= 0); the list is "
                       "rebuilt when a sphere has moved half of it.");
-    prm.declare_entry("Number of steps", "100000", Integer(0), "Time steps of the run (>= 0).");
+    prm.declare_entry("Number of steps", "100000", Integer(0),
+                      "Time steps of the measured run, after the preparation (>= 0).");
+    prm.declare_entry("Preparation strain", "1", Double(0),
+                      "Length of the preparation stage, as nominal shear strain (imposed shear "
+                      "rate times time; annulus Omega R_in / (R_out - R_in), plane shear plate "
+                      "velocity / gap; >= 0). The loose initial packing is sheared under its "
+                      "stress control (servo or load) for this strain before the Number of steps "
+                      "of the measured run start; nothing is averaged during it (the time series "
+                      "records it). Scenes without an imposed shear have no preparation.");
     prm.declare_entry("Threads", "0", Integer(0),
                       "OpenMP threads (0: OMP_NUM_THREADS or all cores). Results do not "
                       "depend on it.");
@@ -166,7 +174,10 @@ namespace granulo::dem
     prm.declare_entry("Number of bins", "10", Integer(1), "Bins of profile.csv along y or r (>= 1).");
     prm.declare_entry("Number of blocks", "10", Integer(1), "Blocks of the steady window for error bars (>= 1).");
     prm.declare_entry("Averaging start", "0.5", Double(0, 1),
-                      "Fraction of the run after which the flow counts as steady, in [0,1].");
+                      "Earliest start of the averaging window, as a fraction of the measured run "
+                      "(after the preparation), in [0,1]. The window then starts where phi, P "
+                      "and mu have stopped drifting (summary.json: window), at the latest at "
+                      "three quarters of the sampled part.");
     prm.declare_entry("Progress interval", "10", Double(0), "Seconds of wall time between progress lines (0: none).");
     prm.leave_subsection();
 
@@ -233,6 +244,7 @@ namespace granulo::dem
     p.min_steps_per_contact = prm.get_double("Minimum steps per contact");
     p.skin                  = prm.get_double("Neighbor skin");
     p.n_steps               = prm.get_integer("Number of steps");
+    p.preparation_strain    = prm.get_double("Preparation strain");
     p.threads               = prm.get_integer("Threads");
     prm.leave_subsection();
 

@@ -3,11 +3,14 @@
 #include <granulo/core/input_error.h>
 #include <granulo/dem/profiles.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <fstream>
 #include <iomanip>
 #include <functional>
 #include <limits>
+#include <stdexcept>
 
 namespace granulo::dem
 {
@@ -19,15 +22,32 @@ namespace granulo::dem
     bin_volume += o.bin_volume;
     solid_volume += o.solid_volume;
     mass += o.mass;
+    solid_volume_large += o.solid_volume_large;
+    mass_large += o.mass_large;
     for (int a = 0; a < 3; ++a)
       {
         momentum[a] += o.momentum[a];
+        momentum_large[a] += o.momentum_large[a];
         for (int b = 0; b < 3; ++b)
           {
             mvv[a][b] += o.mvv[a][b];
             contact[a][b] += o.contact[a][b];
           }
       }
+  }
+
+  void WallSums::add(const WallSums &o)
+  {
+    samples += o.samples;
+    surface += o.surface;
+    area += o.area;
+    normal_force += o.normal_force;
+    flow_force += o.flow_force;
+    torque += o.torque;
+    grains += o.grains;
+    grain_mass += o.grain_mass;
+    grain_momentum += o.grain_momentum;
+    wall_momentum += o.wall_momentum;
   }
 
   namespace
@@ -99,24 +119,61 @@ namespace granulo::dem
       return (k >= 0 && k < static_cast<int>(n_bins)) ? k : -1;
     };
 
+    // Volume of a sphere (centre coordinate c, radius r) in each bin it
+    // overlaps, by slicing it with the bin faces (planes; cylinders are
+    // taken as planes at the centre's radius, exact to O((r/R)^2)).
+    auto spread_volume = [&](double c, double r, auto &&add) {
+      auto below = [r](double u) { // volume below centre offset u
+        u = std::clamp(u, -r, r);
+        return M_PI * (r * r * (u + r) - (u * u * u + r * r * r) / 3);
+      };
+      const int k0 = static_cast<int>(std::floor((c - r - lo) / width));
+      const int k1 = static_cast<int>(std::floor((c + r - lo) / width));
+      for (int k = k0; k <= k1; ++k)
+        {
+          const double part = below(lo + (k + 1) * width - c) - below(lo + k * width - c);
+          int          kk   = k;
+          if (fold)
+            kk = ((k % static_cast<int>(n_bins)) + static_cast<int>(n_bins)) % static_cast<int>(n_bins);
+          if (kk >= 0 && kk < static_cast<int>(n_bins) && part > 0)
+            add(bins[kk], part);
+        }
+    };
+    if (fold && std::abs(period - (hi - lo)) > 1e-9 * period)
+      throw std::logic_error("sample_bins: a periodic gradient needs bins spanning the period");
+
     for (std::size_t i = 0; i < p.size(); ++i)
       {
+        double       c;
+        const Basis  basis = basis_at(g, p.position[i], c);
+        const double r     = p.radius[i];
         if (!p.is_free(i))
-          continue;
-        double      c;
-        const Basis basis = basis_at(g, p.position[i], c);
-        const int   k     = bin_of(c);
+          {
+            // Glued wall spheres: their volume is not available to the
+            // grains, nor part of the volume over which stresses average.
+            spread_volume(c, r, [](BinSums &b, double part) { b.bin_volume -= part; });
+            continue;
+          }
+        const bool large = r > scene.large_radius;
+        spread_volume(c, r, [large](BinSums &b, double part) {
+          b.solid_volume += part;
+          if (large)
+            b.solid_volume_large += part;
+        });
+        const int k = bin_of(c);
         if (k < 0)
           continue;
         auto        &b = bins[k];
         const Vec3   v = basis.to_local(p.velocity[i]);
         const double m = p.mass[i];
-        const double r = p.radius[i];
-        b.solid_volume += 4.0 / 3.0 * M_PI * r * r * r;
         b.mass += m;
+        if (large)
+          b.mass_large += m;
         for (int a = 0; a < 3; ++a)
           {
             b.momentum[a] += m * v[a];
+            if (large)
+              b.momentum_large[a] += m * v[a];
             for (int e = 0; e < 3; ++e)
               b.mvv[a][e] += m * v[a] * v[e];
           }
@@ -212,6 +269,97 @@ namespace granulo::dem
     return m;
   }
 
+  std::vector<WallSums> sample_walls(const Scene &scene)
+  {
+    const Simulation      &sim = scene.sim;
+    const Particles       &p   = sim.particles;
+    const ProfileGeometry &g   = scene.geometry;
+    const std::size_t      n_walls = sim.walls.size();
+    std::vector<WallSums>  out(n_walls);
+    const auto            &nl = sim.neighbors;
+    if (n_walls == 0 || nl.first.size() != p.size() + 1)
+      return out;
+    // Mean centre position (along the gradient), sphere radius and the
+    // grains' side of each wall: the walls' own spheres.
+    std::vector<double> centre(n_walls, 0), radius(n_walls, 0), count(n_walls, 0);
+    for (std::size_t i = 0; i < p.size(); ++i)
+      if (!p.is_free(i))
+        {
+          const auto w = static_cast<std::size_t>(p.wall_group[i]);
+          double     c;
+          const Basis basis = basis_at(g, p.position[i], c);
+          const Vec3  f     = basis.to_local(p.force[i]);
+          centre[w] += c;
+          radius[w] += p.radius[i];
+          count[w] += 1;
+          out[w].flow_force += f[0];
+          out[w].normal_force += f[1]; // along +gradient, signed below
+          if (g.cylindrical)
+            {
+              const Vec3 rel{p.position[i].x - g.axis_x, p.position[i].y - g.axis_y, 0};
+              out[w].torque += rel.x * p.force[i].y - rel.y * p.force[i].x + p.torque[i].z;
+            }
+        }
+    double mid = 0, n_all = 0;
+    for (std::size_t w = 0; w < n_walls; ++w)
+      {
+        mid += centre[w];
+        n_all += count[w];
+      }
+    mid = n_all > 0 ? mid / n_all : 0;
+    for (std::size_t w = 0; w < n_walls; ++w)
+      {
+        auto &o = out[w];
+        o.samples = 1;
+        if (count[w] == 0)
+          continue;
+        centre[w] /= count[w];
+        radius[w] /= count[w];
+        // Grains lie towards the middle of the walls: the surface is one
+        // sphere radius from the centres on that side, and the normal
+        // pointing away from the grains is the outward one.
+        const double side = centre[w] <= mid ? 1.0 : -1.0;
+        o.surface      = centre[w] + side * radius[w];
+        o.area         = g.cylindrical ? 2 * M_PI * o.surface * scene.bin_span : scene.bin_span;
+        o.normal_force = -side * o.normal_force;
+      }
+    // Grains touching each wall (each grain counted once per wall).
+    std::vector<std::int8_t> touches(p.size() * n_walls, 0);
+    for (std::uint32_t i = 0; i + 1 < nl.first.size(); ++i)
+      for (std::uint32_t q = nl.first[i]; q < nl.first[i + 1]; ++q)
+        {
+          if (!sim.in_contact(q))
+            continue;
+          const std::uint32_t j = nl.partner[q];
+          if (p.is_free(i) != p.is_free(j))
+            {
+              const std::uint32_t grain = p.is_free(i) ? i : j;
+              const int           wall  = p.is_free(i) ? p.wall_group[j] : p.wall_group[i];
+              touches[grain * n_walls + static_cast<std::size_t>(wall)] = 1;
+            }
+        }
+    for (std::size_t i = 0; i < p.size(); ++i)
+      for (std::size_t w = 0; w < n_walls; ++w)
+        if (touches[i * n_walls + w])
+          {
+            double          c;
+            const Basis     basis = basis_at(g, p.position[i], c);
+            const WallGroup &wall = sim.walls[w];
+            double          v_wall = 0;
+            if (wall.motion == WallGroup::Motion::rotating)
+              v_wall = wall.angular_velocity * c;
+            else if (wall.motion == WallGroup::Motion::translating)
+              v_wall = basis.to_local(wall.velocity)[0];
+            const double m = p.mass[i];
+            auto        &o = out[w];
+            o.grains += 1;
+            o.grain_mass += m;
+            o.grain_momentum += m * basis.to_local(p.velocity[i])[0];
+            o.wall_momentum += m * v_wall;
+          }
+    return out;
+  }
+
   std::vector<BinValues> evaluate_bins(const std::vector<BinSums> &sums,
                                        const ProfileGeometry     &geometry,
                                        double mean_diameter, double density)
@@ -231,6 +379,14 @@ namespace granulo::dem
                                                                 o.velocity[a] * o.velocity[a])) :
                                             nan;
           }
+        o.phi_large = s.solid_volume_large / s.bin_volume;
+        o.c_large   = s.solid_volume > 0 ? s.solid_volume_large / s.solid_volume : nan;
+        {
+          const double m_small = s.mass - s.mass_large;
+          const double v_mix   = s.mass > 0 ? s.momentum[1] / s.mass : nan;
+          o.w_large = s.mass_large > 0 ? s.momentum_large[1] / s.mass_large - v_mix : nan;
+          o.w_small = m_small > 0 ? (s.momentum[1] - s.momentum_large[1]) / m_small - v_mix : nan;
+        }
         for (int a = 0; a < 3; ++a)
           for (int b = 0; b < 3; ++b)
             {
@@ -246,18 +402,46 @@ namespace granulo::dem
         o.N_1       = m.N_1;
         o.N_2       = m.N_2;
       }
-    // Shear rate from the mean flow profile: dv/dy, or r d(v_theta/r)/dr.
+    // Shear rate from the mean flow profile: dv/dy, or r d(v_theta/r)/dr,
+    // by central differences; one-sided at walls, and across the periodic
+    // boundary of a Lees–Edwards box with the image bin (one period L away,
+    // its velocity shifted by lees_edwards_rate L).
     const std::size_t n = out.size();
     auto flow = [&](std::size_t k) {
       return geometry.cylindrical ? out[k].velocity[0] / out[k].coordinate : out[k].velocity[0];
     };
+    const bool   periodic = geometry.lees_edwards_rate != 0 && n > 1;
+    const double period   = n > 0 ? (sums[n - 1].hi - sums[0].lo) / sums[0].samples : 0;
+    const double shift    = geometry.lees_edwards_rate * period;
     for (std::size_t k = 0; k < n; ++k)
       {
         double rate = nan;
         if (n > 1)
           {
-            const std::size_t a = k == 0 ? 0 : k - 1, b = k + 1 == n ? k : k + 1;
-            rate = (flow(b) - flow(a)) / (out[b].coordinate - out[a].coordinate);
+            double ya, va, yb, vb;
+            if (k == 0 && periodic)
+              {
+                ya = out[n - 1].coordinate - period;
+                va = flow(n - 1) - shift;
+              }
+            else
+              {
+                const std::size_t a = k == 0 ? 0 : k - 1;
+                ya = out[a].coordinate;
+                va = flow(a);
+              }
+            if (k + 1 == n && periodic)
+              {
+                yb = out[0].coordinate + period;
+                vb = flow(0) + shift;
+              }
+            else
+              {
+                const std::size_t b = k + 1 == n ? k : k + 1;
+                yb = out[b].coordinate;
+                vb = flow(b);
+              }
+            rate = (vb - va) / (yb - ya);
             if (geometry.cylindrical)
               rate *= out[k].coordinate;
           }
@@ -273,11 +457,12 @@ namespace granulo::dem
   {
     const double nan = std::numeric_limits<double>::quiet_NaN();
     BinValues    o{};
-    double       volume = 0, solid = 0, stress[3][3] = {};
+    double       volume = 0, solid = 0, solid_large = 0, stress[3][3] = {};
     for (const BinSums &s : sums)
       {
         volume += s.bin_volume;
         solid += s.solid_volume;
+        solid_large += s.solid_volume_large;
         for (int a = 0; a < 3; ++a)
           for (int b = 0; b < 3; ++b)
             stress[a][b] += s.contact[a][b] +
@@ -300,6 +485,9 @@ namespace granulo::dem
     o.N_1       = m.N_1;
     o.N_2       = m.N_2;
     o.gamma_dot = o.I = o.g = nan;
+    o.phi_large = solid_large / volume;
+    o.c_large   = solid > 0 ? solid_large / solid : nan;
+    o.w_large = o.w_small = nan;
     return o;
   }
 
@@ -330,14 +518,74 @@ namespace granulo::dem
     return r;
   }
 
-  ProfileAccumulator::ProfileAccumulator(unsigned int bins, unsigned int blocks)
-    : n_bins(bins), n_blocks(blocks), sums(static_cast<std::size_t>(bins) * blocks)
+  Trend linear_trend(const std::vector<double> &y)
+  {
+    Trend        t;
+    const double n = static_cast<double>(y.size());
+    if (y.empty())
+      return t;
+    double sy = 0;
+    for (double v : y)
+      sy += v;
+    t.mean = sy / n;
+    if (y.size() < 3)
+      return t;
+    const double xm = 0.5 * (n - 1);
+    double       sxx = 0, sxy = 0;
+    for (std::size_t k = 0; k < y.size(); ++k)
+      {
+        sxx += (k - xm) * (k - xm);
+        sxy += (k - xm) * (y[k] - t.mean);
+      }
+    const double slope = sxy / sxx;
+    double       rss   = 0;
+    for (std::size_t k = 0; k < y.size(); ++k)
+      rss += std::pow(y[k] - t.mean - slope * (k - xm), 2);
+    const double slope_error = std::sqrt(rss / (n - 2) / sxx);
+    t.drift  = slope * (n - 1);
+    t.error  = slope_error * (n - 1);
+    t.steady = std::abs(t.drift) <= 2 * t.error;
+    return t;
+  }
+
+  ProfileAccumulator::ProfileAccumulator(unsigned int bins, unsigned int blocks,
+                                         unsigned int segments)
+    : n_bins(bins), n_blocks(blocks), n_segments(std::max(1u, segments)),
+      sums(static_cast<std::size_t>(bins) * std::max(1u, segments))
   {}
 
-  void ProfileAccumulator::add(unsigned int block, const std::vector<BinSums> &sample)
+  void ProfileAccumulator::add(unsigned int segment, const std::vector<BinSums> &sample)
   {
     for (unsigned int k = 0; k < n_bins; ++k)
-      sums[block * n_bins + k].add(sample[k]);
+      sums[static_cast<std::size_t>(segment) * n_bins + k].add(sample[k]);
+  }
+
+  void ProfileAccumulator::add_walls(unsigned int segment, const std::vector<WallSums> &sample)
+  {
+    if (n_walls == 0 && walls.empty())
+      {
+        n_walls = static_cast<unsigned int>(sample.size());
+        walls.resize(static_cast<std::size_t>(n_walls) * n_segments);
+      }
+    for (unsigned int w = 0; w < n_walls && w < sample.size(); ++w)
+      walls[static_cast<std::size_t>(segment) * n_walls + w].add(sample[w]);
+  }
+
+  std::vector<std::vector<WallSums>> ProfileAccumulator::window_wall_blocks(unsigned int first) const
+  {
+    std::vector<std::vector<WallSums>> blocks;
+    const unsigned int m  = n_segments > first ? n_segments - first : 0;
+    const unsigned int nb = std::max(1u, std::min(n_blocks, m));
+    for (unsigned int b = 0; b < nb && m > 0 && n_walls > 0; ++b)
+      {
+        std::vector<WallSums> block(n_walls);
+        for (unsigned int q = first + b * m / nb; q < first + (b + 1) * m / nb; ++q)
+          for (unsigned int w = 0; w < n_walls; ++w)
+            block[w].add(walls[static_cast<std::size_t>(q) * n_walls + w]);
+        if (block[0].samples > 0)
+          blocks.push_back(std::move(block));
+      }
+    return blocks;
   }
 
   bool ProfileAccumulator::empty() const
@@ -348,16 +596,59 @@ namespace granulo::dem
     return true;
   }
 
+  std::vector<std::vector<BinSums>> ProfileAccumulator::window_blocks(unsigned int first) const
+  {
+    std::vector<std::vector<BinSums>> blocks;
+    const unsigned int m = n_segments > first ? n_segments - first : 0;
+    const unsigned int nb = std::max(1u, std::min(n_blocks, m));
+    for (unsigned int b = 0; b < nb && m > 0; ++b)
+      {
+        std::vector<BinSums> block(n_bins);
+        for (unsigned int q = first + b * m / nb; q < first + (b + 1) * m / nb; ++q)
+          for (unsigned int k = 0; k < n_bins; ++k)
+            block[k].add(sums[static_cast<std::size_t>(q) * n_bins + k]);
+        if (block[0].samples > 0)
+          blocks.push_back(std::move(block));
+      }
+    return blocks;
+  }
+
+  WindowChoice choose_steady_window(const ProfileAccumulator &profile, unsigned int min_segments)
+  {
+    WindowChoice c;
+    const unsigned int last_start =
+      profile.n_segments > min_segments ? profile.n_segments - min_segments : 0;
+    for (unsigned int first = 0; first <= last_start; ++first)
+      {
+        const auto blocks = profile.window_blocks(first);
+        std::vector<double> phi, P, mu;
+        for (const auto &b : blocks)
+          {
+            const BinValues w = whole_domain(b);
+            phi.push_back(w.phi);
+            P.push_back(w.P);
+            mu.push_back(w.mu);
+          }
+        c.first  = first;
+        c.tested = blocks.size() >= 3;
+        c.phi    = linear_trend(phi);
+        c.P      = linear_trend(P);
+        c.mu     = linear_trend(mu);
+        c.steady = c.phi.steady && c.P.steady && c.mu.steady;
+        if (c.steady || !c.tested)
+          break;
+      }
+    return c;
+  }
+
   void ProfileAccumulator::write_csv(const std::string &file, const ProfileGeometry &geometry,
-                                     double mean_diameter, double density) const
+                                     double mean_diameter, double density, unsigned int first,
+                                     double window_duration) const
   {
     std::vector<BinSums> total(n_bins);
     std::vector<std::vector<BinValues>> per_block;
-    for (unsigned int b = 0; b < n_blocks; ++b)
+    for (const auto &block : window_blocks(first))
       {
-        std::vector<BinSums> block(sums.begin() + b * n_bins, sums.begin() + (b + 1) * n_bins);
-        if (block[0].samples == 0)
-          continue;
         for (unsigned int k = 0; k < n_bins; ++k)
           total[k].add(block[k]);
         per_block.push_back(evaluate_bins(block, geometry, mean_diameter, density));
@@ -413,6 +704,17 @@ namespace granulo::dem
     get.push_back([](const BinValues &v) { return v.mu_normal; });
     get.push_back([](const BinValues &v) { return v.N_1; });
     get.push_back([](const BinValues &v) { return v.N_2; });
+    // Mean displacement along the flow over the window, in mean diameters
+    // (a fit can drop bins whose grains did not move a diameter).
+    names.insert(names.end(), {"phi_large", "c_large", "w_large", "w_small"});
+    get.push_back([](const BinValues &v) { return v.phi_large; });
+    get.push_back([](const BinValues &v) { return v.c_large; });
+    get.push_back([](const BinValues &v) { return v.w_large; });
+    get.push_back([](const BinValues &v) { return v.w_small; });
+    names.push_back("displacement");
+    get.push_back([window_duration, mean_diameter](const BinValues &v) {
+      return std::abs(v.velocity[0]) * window_duration / mean_diameter;
+    });
 
     std::ofstream out(file);
     if (!out)
@@ -445,15 +747,26 @@ namespace granulo::dem
   {
     out.write(reinterpret_cast<const char *>(&n_bins), sizeof(n_bins));
     out.write(reinterpret_cast<const char *>(&n_blocks), sizeof(n_blocks));
+    out.write(reinterpret_cast<const char *>(&n_segments), sizeof(n_segments));
     out.write(reinterpret_cast<const char *>(sums.data()), sums.size() * sizeof(BinSums));
+    out.write(reinterpret_cast<const char *>(&n_walls), sizeof(n_walls));
+    out.write(reinterpret_cast<const char *>(walls.data()), walls.size() * sizeof(WallSums));
   }
 
   void ProfileAccumulator::read(std::istream &in)
   {
     in.read(reinterpret_cast<char *>(&n_bins), sizeof(n_bins));
     in.read(reinterpret_cast<char *>(&n_blocks), sizeof(n_blocks));
-    sums.resize(static_cast<std::size_t>(n_bins) * n_blocks);
+    in.read(reinterpret_cast<char *>(&n_segments), sizeof(n_segments));
+    if (!in || n_segments == 0 || static_cast<std::uint64_t>(n_bins) * n_segments > (1ull << 28))
+      throw core::InputError("checkpoint is corrupt (profiles)");
+    sums.resize(static_cast<std::size_t>(n_bins) * n_segments);
     in.read(reinterpret_cast<char *>(sums.data()), sums.size() * sizeof(BinSums));
+    in.read(reinterpret_cast<char *>(&n_walls), sizeof(n_walls));
+    if (!in || n_walls > 64)
+      throw core::InputError("checkpoint is corrupt (profiles)");
+    walls.resize(static_cast<std::size_t>(n_walls) * (n_walls > 0 ? n_segments : 0));
+    in.read(reinterpret_cast<char *>(walls.data()), walls.size() * sizeof(WallSums));
     if (!in)
       throw core::InputError("checkpoint is truncated (profiles)");
   }

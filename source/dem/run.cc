@@ -13,8 +13,11 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <functional>
 #include <fstream>
 #include <iomanip>
+#include <iostream>
+#include <limits>
 #include <map>
 #include <omp.h>
 #include <ostream>
@@ -82,7 +85,7 @@ namespace granulo::dem
     /// Layout of everything after the magic; raised whenever a stored
     /// struct changes. Layout 1 had no version word (the simulation's
     /// magic followed the run magic directly).
-    constexpr std::uint64_t run_layout         = 2;
+    constexpr std::uint64_t run_layout         = 3;
     constexpr std::uint64_t simulation_magic_1 = 0x314b434d454447ull;
 
     void write_run_checkpoint(const std::string &path, const Scene &s,
@@ -207,7 +210,7 @@ namespace granulo::dem
                                     read_lammps_contact_dump(prm.contact_dump_file);
       for (const auto &c : contact_frames)
         contacts_at[c.timestep] = &c;
-      ProfileAccumulator profile(prm.n_bins, prm.n_blocks);
+      ProfileAccumulator profile(prm.n_bins, prm.n_blocks, prm.n_blocks);
       Scene              s;
       s.type     = SceneType::lammps_dump;
       s.density  = prm.density;
@@ -258,7 +261,8 @@ namespace granulo::dem
           r.step = static_cast<double>(f.timestep);
           rows.push_back(r);
         }
-      profile.write_csv(out.file("profile.csv"), s.geometry, s.mean_diameter, s.density);
+      profile.write_csv(out.file("profile.csv"), s.geometry, s.mean_diameter, s.density, 0,
+                        std::numeric_limits<double>::quiet_NaN());
       write_time_series(out.file("timeseries.csv"), rows);
       nlohmann::json j;
       j["scene"]    = "lammps-dump";
@@ -318,7 +322,27 @@ namespace granulo::dem
     const auto wall_start = std::chrono::steady_clock::now();
     Scene      s          = build_scene(prm);
     auto      &sim        = s.sim;
-    ProfileAccumulator                          profile(prm.n_bins, prm.n_blocks);
+
+    // Preparation: the first steps shear the packing at the target stress
+    // for Preparation strain (nominal strain of the freshly built scene)
+    // before the measured run of Number of steps.
+    const double       nominal_rate = std::abs(scene_shear_rate(s));
+    const std::int64_t preparation_steps =
+      nominal_rate > 0 ? static_cast<std::int64_t>(std::ceil(
+                           prm.preparation_strain / nominal_rate / prm.time_step * (1 - 1e-12))) :
+                         0;
+    const std::int64_t n_steps = preparation_steps + static_cast<std::int64_t>(prm.n_steps);
+    // Samples: steps after the earliest averaging start that are multiples
+    // of the interval; sample q goes to segment q * n_segments / n_samples.
+    const std::int64_t start =
+      preparation_steps +
+      static_cast<std::int64_t>(std::ceil(prm.averaging_start * static_cast<double>(prm.n_steps)));
+    const std::int64_t interval  = std::max(1u, prm.sample_interval);
+    const std::int64_t first     = (start / interval + 1) * interval;
+    const std::int64_t n_samples = first <= n_steps ? (n_steps - first) / interval + 1 : 0;
+    const auto         n_segments = static_cast<unsigned int>(std::max<std::int64_t>(
+      1, std::min<std::int64_t>(n_samples, std::max(40u, 4 * prm.n_blocks))));
+    ProfileAccumulator                          profile(prm.n_bins, prm.n_blocks, n_segments);
     std::vector<TimeSeriesRow>                  rows;
     std::vector<std::pair<double, std::string>> snapshots;
     if (prm.restart)
@@ -331,13 +355,11 @@ namespace granulo::dem
     else
       rows.push_back(measure(s, prm.n_bins));
 
-    const std::int64_t n_steps = static_cast<std::int64_t>(prm.n_steps);
-    // Samples of the steady window: steps > start that are multiples of the
-    // interval; each goes to block (index * n_blocks / n_samples).
-    const std::int64_t start    = static_cast<std::int64_t>(std::ceil(prm.averaging_start * n_steps));
-    const std::int64_t interval = std::max(1u, prm.sample_interval);
-    const std::int64_t first    = (start / interval + 1) * interval;
-    const std::int64_t n_samples = first <= n_steps ? (n_steps - first) / interval + 1 : 0;
+    if (profile.n_segments != n_segments || profile.n_bins != prm.n_bins)
+      throw core::InputError("Checkpoint/File: " + checkpoint_path(prm) +
+                             ": its profile sampling differs from the parameter file's "
+                             "(Output/Number of bins, Sample interval, Averaging start, Number of "
+                             "steps, Integration/Preparation strain)");
 
     const std::int64_t start_step   = sim.step;
     const auto         loop_start   = std::chrono::steady_clock::now();
@@ -371,8 +393,9 @@ namespace granulo::dem
         if (k >= first && (k - first) % interval == 0 && n_samples > 0)
           {
             const auto [lo, hi] = profile_bounds(s);
-            const auto block    = static_cast<unsigned int>((k - first) / interval * prm.n_blocks / n_samples);
-            profile.add(block, sample_bins(s, prm.n_bins, lo, hi));
+            const auto segment  = static_cast<unsigned int>((k - first) / interval * n_segments / n_samples);
+            profile.add(segment, sample_bins(s, prm.n_bins, lo, hi));
+            profile.add_walls(segment, sample_walls(s));
           }
         if (prm.snapshot_interval > 0 && k % prm.snapshot_interval == 0)
           snapshot();
@@ -405,15 +428,30 @@ namespace granulo::dem
     const auto   loop_end = std::chrono::steady_clock::now();
     const double wall     = std::chrono::duration<double>(loop_end - wall_start).count();
     const double loop     = std::chrono::duration<double>(loop_end - loop_start).count();
-    profile.write_csv(out.file("profile.csv"), s.geometry, s.mean_diameter, s.density);
+    // The averaging window: the earliest tail of the sampled part in which
+    // phi, P and mu no longer drift (at least a quarter of it, and at least
+    // one segment per block).
+    const WindowChoice window = choose_steady_window(
+      profile, std::min(n_segments, std::max(prm.n_blocks, (n_segments + 3) / 4)));
+    // First sample of the window (segment window.first starts at sample
+    // ceil(first * n_samples / n_segments)); each sample stands for one
+    // interval.
+    const std::int64_t window_start =
+      n_samples > 0 ? first + ((static_cast<std::int64_t>(window.first) * n_samples + n_segments - 1) /
+                               n_segments) * interval :
+                      n_steps;
+    const double window_duration =
+      static_cast<double>(n_steps - window_start + interval) * prm.time_step;
+    profile.write_csv(out.file("profile.csv"), s.geometry, s.mean_diameter, s.density,
+                      window.first, window_duration);
     write_time_series(out.file("timeseries.csv"), rows);
     if (!snapshots.empty())
       write_pvd(out.file("particles.pvd"), snapshots);
 
-    // Steady means of the time series after the averaging start.
+    // Steady means of the time series over the averaging window.
     std::vector<double> P, mu, phi, I, gd, mu_normal, tau_bar, N_1, N_2;
     for (const auto &r : rows)
-      if (r.step > start)
+      if (r.step >= window_start)
         {
           P.push_back(r.P);
           mu.push_back(r.mu);
@@ -437,7 +475,9 @@ namespace granulo::dem
     j["contact_time"]      = sim.contact_time();
     j["steps_per_contact"] = sim.contact_time() / prm.time_step;
     j["mean_diameter"]     = s.mean_diameter;
-    j["averaging_from_step"] = start;
+    j["preparation_steps"] = preparation_steps;
+    j["averaging_from_step"] = window_start;
+    j["averaging_earliest_step"] = start;
     j["threads"]           = omp_get_max_threads();
     j["wall_time_s"]       = wall;
     // Throughput of the time loop (set-up excluded, like LAMMPS' loop time).
@@ -451,16 +491,40 @@ namespace granulo::dem
     j["contacts"]       = n_contacts;
     j["state_hash"]        = hex(sim.state_hash());
     j["final_strain"]      = scene_strain(s);
+    {
+      auto trend = [](const Trend &t) {
+        return nlohmann::json{{"mean", t.mean}, {"drift", t.drift}, {"error", t.error},
+                              {"steady", t.steady}};
+      };
+      auto &w = j["window"];
+      w["from_step"] = window_start;
+      w["tested"]    = window.tested;
+      w["steady"]    = window.tested ? nlohmann::json(window.steady) : nlohmann::json();
+      w["criterion"] =
+        "earliest start (from averaging_earliest_step, window at least a quarter of the sampled "
+        "part) at which the block means of the whole-domain phi, P and mu each have a linear "
+        "trend whose drift across the window is at most twice its standard error";
+      w["phi"] = trend(window.phi);
+      w["P"]   = trend(window.P);
+      w["mu"]  = trend(window.mu);
+    }
     auto put = [&](const char *name, const std::vector<double> &v) {
       const auto m = block_mean(v, prm.n_blocks);
       j["steady"][name] = {{"mean", m.mean}, {"error", m.error}, {"samples", v.size()}};
     };
+    // A wall-driven flow (annulus, plane shear) is not homogeneous: its
+    // whole-domain mu means nothing, the walls' stress ratios and torques
+    // do (below).
+    const bool wall_driven = prm.scene == SceneType::annular || prm.scene == SceneType::plane_shear_gravity;
     put("P", P);
-    put("mu", mu);
+    if (!wall_driven)
+      {
+        put("mu", mu);
+        put("I", I);
+        put("mu_normal", mu_normal);
+      }
     put("phi", phi);
-    put("I", I);
     put("gamma_dot", gd);
-    put("mu_normal", mu_normal);
     put("tau_bar", tau_bar);
     put("N_1", N_1);
     put("N_2", N_2);
@@ -471,12 +535,94 @@ namespace granulo::dem
       "sigma_gradient, N_2 = sigma_gradient - sigma_neutral";
     if (prm.scene == SceneType::simple_shear)
       j["servo_controls"] = prm.servo_mean_pressure ? "mean pressure tr(sigma)/3" : "sigma_yy";
+    // Walls over the window: stresses on them and the slip of the grains
+    // touching them, block errors.
+    {
+      const auto blocks = profile.window_wall_blocks(window.first);
+      std::vector<WallSums> total(profile.n_walls);
+      for (const auto &b : blocks)
+        for (std::size_t w = 0; w < total.size(); ++w)
+          total[w].add(b[w]);
+      auto name = [&](std::size_t w) -> std::string {
+        const int k = static_cast<int>(w);
+        return k == s.inner_wall ? "inner" : k == s.outer_wall ? "outer" : k == s.bottom_wall ? "bottom" :
+               k == s.top_wall   ? "top" : "frozen";
+      };
+      using Quantity = std::function<double(const WallSums &)>;
+      const std::vector<std::pair<std::string, Quantity>> quantities = {
+        {"surface", [](const WallSums &w) { return w.surface / w.samples; }},
+        {"normal_stress", [](const WallSums &w) { return w.normal_force / w.area; }},
+        {"shear_stress",
+         [&](const WallSums &w) {
+           return s.geometry.cylindrical ? std::abs(w.torque) / (w.surface / w.samples) / w.area :
+                                           std::abs(w.flow_force) / w.area;
+         }},
+        {"stress_ratio",
+         [&](const WallSums &w) {
+           return (s.geometry.cylindrical ? std::abs(w.torque) / (w.surface / w.samples) :
+                                            std::abs(w.flow_force)) / w.normal_force;
+         }},
+        {"torque", [](const WallSums &w) { return w.torque / w.samples; }},
+        {"grains_touching", [](const WallSums &w) { return w.grains / w.samples; }},
+        {"grain_velocity", [](const WallSums &w) { return w.grain_momentum / w.grain_mass; }},
+        {"wall_velocity", [](const WallSums &w) { return w.wall_momentum / w.grain_mass; }},
+        {"slip", [](const WallSums &w) { return (w.wall_momentum - w.grain_momentum) / w.grain_mass; }}};
+      for (std::size_t w = 0; w < total.size(); ++w)
+        {
+          if (total[w].grain_mass <= 0 || total[w].area <= 0)
+            continue;
+          nlohmann::json e;
+          e["name"] = name(w);
+          for (const auto &[key, f] : quantities)
+            {
+              if (key == "torque" && !s.geometry.cylindrical)
+                continue;
+              const double mean = f(total[w]);
+              double       var  = 0;
+              for (const auto &b : blocks)
+                var += std::pow(f(b[w]) - mean, 2);
+              const double error =
+                blocks.size() > 1 ? std::sqrt(var / (blocks.size() - 1) / blocks.size()) : 0.0;
+              e[key] = {{"mean", mean}, {"error", error}};
+            }
+          j["walls"].push_back(e);
+        }
+      if (j.contains("walls"))
+        j["walls_definitions"] =
+          "forces of the grains on the wall's spheres over the window; surface: radius (height) "
+          "one sphere radius from the wall's sphere centres towards the grains; normal_stress = "
+          "normal force / surface area; shear_stress = |torque| / (surface radius x area) "
+          "(annulus) or |flow force| / area; stress_ratio = shear / normal stress; torque about "
+          "the axis in N m (annulus); grain_velocity: mass-weighted flow velocity of the grains "
+          "touching the wall, wall_velocity: the wall's at those grains, slip = wall - grain";
+    }
     std::ofstream(out.file("summary.json")) << j.dump(2) << '\n';
+    if (window.tested && !window.steady)
+      {
+        std::ostringstream msg;
+        msg << std::setprecision(3) << "granulo dem: warning: the averaging window (steps "
+            << window_start << "-" << n_steps << ") is not steady:";
+        const std::pair<const char *, const Trend *> trends[3] = {
+          {"phi", &window.phi}, {"P", &window.P}, {"mu", &window.mu}};
+        for (const auto &[name, t] : trends)
+          if (!t->steady)
+            msg << ' ' << name << " drifts by " << t->drift << " +- " << t->error << ';';
+        msg << " run longer (Integration/Number of steps, Preparation strain)";
+        std::cerr << msg.str() << std::endl;
+      }
     log << "granulo dem: " << n_steps - start_step << " steps in " << std::setprecision(4) << wall
-        << " s; steady mu = " << j["steady"]["mu"]["mean"].get<double>() << " +- "
-        << j["steady"]["mu"]["error"].get<double>() << ", phi = "
-        << j["steady"]["phi"]["mean"].get<double>() << " +- "
-        << j["steady"]["phi"]["error"].get<double>() << '\n';
+        << " s; steady";
+    if (j["steady"].contains("mu"))
+      log << " mu = " << j["steady"]["mu"]["mean"].get<double>() << " +- "
+          << j["steady"]["mu"]["error"].get<double>() << ",";
+    log << " phi = " << j["steady"]["phi"]["mean"].get<double>() << " +- "
+        << j["steady"]["phi"]["error"].get<double>();
+    if (j.contains("walls"))
+      for (const auto &w : j["walls"])
+        log << "; " << w["name"].get<std::string>()
+            << " wall stress ratio = " << w["stress_ratio"]["mean"].get<double>() << " +- "
+            << w["stress_ratio"]["error"].get<double>();
+    log << '\n';
     return true;
   }
 } // namespace granulo::dem

@@ -74,7 +74,8 @@ namespace granulo::dem
 
     /// Random sequential insertion without overlap (against the spheres
     /// already in @p p too, walls included), largest spheres first.
-    /// @p inside draws a candidate centre for a sphere of radius r.
+    /// @p draw(r, q) draws a candidate centre for sphere q (in insertion
+    /// order) of radius r.
     template <class Draw>
     void insert_randomly(Particles &p, const Box &box, std::vector<double> diameters,
                          double density, Draw &&draw,
@@ -101,13 +102,14 @@ namespace granulo::dem
       for (std::uint32_t i = 0; i < p.size(); ++i)
         insert_in_cells(i);
 
-      for (double d : diameters)
+      for (std::size_t q = 0; q < diameters.size(); ++q)
         {
+          const double d = diameters[q];
           const double r = 0.5 * d;
           bool         placed = false;
           for (int attempt = 0; attempt < 200000 && !placed; ++attempt)
             {
-              const Vec3 x = draw(r);
+              const Vec3 x = draw(r, q);
               bool       ok = true;
               int        c[3] = {cell_coord(0, x.x), cell_coord(1, x.y), cell_coord(2, x.z)};
               for (int dz = -1; dz <= 1 && ok; ++dz)
@@ -248,6 +250,8 @@ namespace granulo::dem
 
     if (prm.sizes != SizeDistribution::mono && prm.large_diameter < prm.small_diameter)
       fail(prm, "Particles/Large diameter", "must not be smaller than Small diameter");
+    if (prm.sizes != SizeDistribution::mono && prm.large_diameter > prm.small_diameter)
+      s.large_radius = 0.25 * (prm.small_diameter + prm.large_diameter);
 
     switch (prm.scene)
       {
@@ -265,9 +269,20 @@ namespace granulo::dem
                                   prm.inertial_number * std::sqrt(prm.pressure / prm.density) / s.mean_diameter :
                                   prm.shear_rate;
             box.shear_rate = rate;
+            // Stratified along the gradient: sphere q (largest first) lies
+            // in layer q mod n_layers, layers about one large diameter
+            // thick in the compacted box, so every layer starts with its
+            // share of each size. A random composition along y would persist
+            // (mixing across the box takes thousands of strain units) and
+            // make the shear rate differ between layers.
+            const double compact_height = box.length.y * prm.initial_solid_fraction / 0.6;
+            const auto   n_layers = static_cast<std::size_t>(
+              std::max(1.0, std::floor(compact_height / d_large)));
             insert_randomly(sim.particles, box, d, prm.density,
-                            [&](double) {
-                              return Vec3{box.length.x * uniform(rng), box.length.y * uniform(rng),
+                            [&](double, std::size_t q) {
+                              const double layer = static_cast<double>(q % n_layers);
+                              return Vec3{box.length.x * uniform(rng),
+                                          box.length.y * (layer + uniform(rng)) / n_layers,
                                           box.length.z * uniform(rng)};
                             },
                             prm);
@@ -280,7 +295,7 @@ namespace granulo::dem
             sim.servo.control.gain_rate =
               prm.servo_gain * s.mean_diameter / (prm.contact.normal_stiffness * prm.time_step);
             sim.servo.control.max_rate = prm.servo_max_rate * rate;
-            s.geometry = {false, 1, 0, 0, 0};
+            s.geometry = {false, 1, 0, 0, 0, rate};
             s.bin_span = box.length.x * box.length.z;
             break;
           }
@@ -309,7 +324,7 @@ namespace granulo::dem
             // (I = 1 over one diameter): bound the compaction speed by it.
             top.max_speed = std::sqrt(prm.pressure / prm.density);
             insert_randomly(sim.particles, box, d, prm.density,
-                            [&](double r) {
+                            [&](double r, std::size_t) {
                               return Vec3{box.length.x * uniform(rng),
                                           0.5 * dw + r + (fill + 0.5 * dw - 2 * r) * uniform(rng),
                                           box.length.z * uniform(rng)};
@@ -362,7 +377,7 @@ namespace granulo::dem
             box.length.x = box.length.y = 2 * R_start + 2 * dw;
             box.lo.x = box.lo.y = -R_start - dw;
             insert_randomly(sim.particles, box, d, prm.density,
-                            [&](double r) {
+                            [&](double r, std::size_t) {
                               const double a = prm.inner_radius + 0.5 * dw + r, b = R_start - 0.5 * dw - r;
                               const double rr = std::sqrt(a * a + (b * b - a * a) * uniform(rng));
                               const double t  = 2 * M_PI * uniform(rng);

@@ -4,6 +4,7 @@ granulo_add_gtest(dem_tests
   lees_edwards_test.cc
   simple_shear_test.cc
   stress_definitions_test.cc
+  steady_window_test.cc
   reliability_test.cc
   lammps_io_test.cc)
 target_link_libraries(dem_tests granulo_dem granulo_core)

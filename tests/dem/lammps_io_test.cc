@@ -50,6 +50,13 @@ TEST(dem_lammps_io, UnreadableDataFileIsAnInputErrorNamingTheLine)
 
 namespace
 {
+  /// Volume of the lower bin (z in [0, 5 mm], 10 x 10 mm) open to the
+  /// grains: the frozen sphere 3 (centre z = 0.5 mm, radius 1 mm) fills the
+  /// slice u = z - 0.5 mm in [-0.5, 1] mm of it, i.e.
+  /// pi [a^2 (u + a) - (u^3 + a^3)/3] from u = -0.5 to 1 (a = 1 mm)
+  /// = pi (4/3 - 5/24) mm^3 = 1.125 pi mm^3.
+  const double lower_bin_volume = 0.01 * 0.01 * 0.005 - 1.125 * M_PI * 1e-9;
+
   /// Coarse-graining of the two-frame test dump: 2 bins along z, flow
   /// along x, 2 averaging blocks.
   RunParameters two_frame_dump(const std::string &scratch_name)
@@ -77,16 +84,16 @@ TEST(dem_lammps_io, DumpIsCoarseGrainedFrameByFrame)
   ASSERT_EQ(v.size(), 2u);
   EXPECT_NEAR(v[0], 0.1, 1e-12);
   EXPECT_NEAR(v[1], 0.4, 1e-12);
-  const double bin_volume = 0.01 * 0.01 * 0.005;
-  EXPECT_NEAR(phi[0], 4.0 / 3.0 * M_PI * 1e-9 / bin_volume, 1e-9);
+  EXPECT_NEAR(phi[0], 4.0 / 3.0 * M_PI * 1e-9 / lower_bin_volume, 1e-9);
 }
 
 // Contacts from a LAMMPS local dump: sphere 1 (z = 2 mm) pushed down by 1 N
 // from sphere 2 (z = 7 mm); the contact point (z = 4.5 mm) is in the lower
-// bin, whose stress is f (x) d / V_bin: s_zz = 1 N * 5 mm / (0.01 x 0.01 x
-// 0.005 m^3) = 1e4 Pa (the lone mobile sphere there has no fluctuation). In
-// the second frame d_x = -2 mm, so f_z d_x / V = 4000 Pa, averaged over the
-// two frames and symmetrised: s_xz = 1000 Pa.
+// bin, whose stress is f (x) d / V_bin: s_zz = 1 N * 5 mm / V_bin, 1e4 Pa
+// for the whole bin (0.01 x 0.01 x 0.005 m^3), here over the volume left by
+// the frozen sphere (the lone mobile sphere there has no fluctuation). In
+// the second frame d_x = -2 mm, so f_z d_x / V = 4000 Pa for the whole bin,
+// averaged over the two frames and symmetrised: s_xz = 1000 Pa.
 TEST(dem_lammps_io, ContactDumpGivesContactStress)
 {
   RunParameters prm     = two_frame_dump("dump-contacts");
@@ -95,7 +102,7 @@ TEST(dem_lammps_io, ContactDumpGivesContactStress)
   const auto szz = test::csv_column(prm.output_directory + "/profile.csv", "s_zz");
   const auto sxz = test::csv_column(prm.output_directory + "/profile.csv", "s_xz");
   ASSERT_EQ(szz.size(), 2u);
-  EXPECT_NEAR(szz[0], 1e4, 1e-8);
-  EXPECT_NEAR(sxz[0], 1000.0, 1e-8);
+  EXPECT_NEAR(szz[0], 1.0 * 0.005 / lower_bin_volume, 1e-5);
+  EXPECT_NEAR(sxz[0], 1000.0 * 5e-7 / lower_bin_volume, 1e-6);
   EXPECT_EQ(test::summary(prm)["contact_stress"], "contacts of the local dump");
 }

@@ -32,19 +32,20 @@ TEST(dem_reliability, OneAndTwoThreadsGiveBitIdenticalResults)
             test::read_text(two.output_directory + "/timeseries.csv"));
 }
 
-// A run stopped at step 1700 (between checkpoints and inside the averaging
-// window) and restarted from its checkpoint ends exactly as the
-// uninterrupted run.
+// A run with a preparation stage of 0.05 strain (500 steps), stopped at
+// step 2700 (between checkpoints and inside the averaging window) and
+// restarted from its checkpoint ends exactly as the uninterrupted run.
 TEST(dem_reliability, RestartFromCheckpointIsBitIdentical)
 {
   auto whole                = test::small_simple_shear("whole");
   whole.checkpoint_interval = 500;
+  whole.preparation_strain  = 0.05;
   ASSERT_TRUE(test::run(whole));
 
   auto part            = whole;
   part.output_directory = test::scratch("restarted");
   part.checkpoint_file  = test::scratch("restarted.checkpoint");
-  part.stop_after_step  = 1700;
+  part.stop_after_step  = 2700;
   std::filesystem::remove_all(part.output_directory);
   std::filesystem::remove(part.checkpoint_file);
   ASSERT_FALSE(test::run(part));

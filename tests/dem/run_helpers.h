@@ -94,6 +94,7 @@ namespace granulo::dem::test
     p.sizes             = SizeDistribution::mono;
     p.n_particles       = 400;
     p.n_steps           = 3000;
+    p.preparation_strain = 0;
     p.threads           = 1;
     p.progress_interval = 0;
     p.sample_interval   = 50;

@@ -109,3 +109,30 @@ TEST(dem_stress_definitions, ServoMeasuresTheReportedStress)
       EXPECT_NEAR(s.sim.servo.measured_stress, reported, 5e-4 * reported) << mean_pressure;
     }
 }
+
+// Per-species fields of a hand-built bin of volume 1: two large spheres
+// (mass 3, v_y = 0.2 and 0.4, solid volume 0.2 together) and three small
+// ones (mass 1, v_y = -0.1, solid volume 0.3). By hand: phi_L = 0.2,
+// c_L = 0.2 / 0.5 = 0.4, mixture v_y = (0.6 + 1.2 - 0.3) / 9 = 1/6,
+// w_L = 0.3 - 1/6 = 2/15, w_S = -0.1 - 1/6 = -4/15 (and m_L w_L + m_S w_S
+// = 0.8 - 0.8 = 0: no net flux relative to the mixture).
+TEST(dem_stress_definitions, SpeciesFractionAndSegregationVelocities)
+{
+  BinSums b;
+  b.samples            = 1;
+  b.hi                 = 1;
+  b.bin_volume         = 1;
+  b.solid_volume       = 0.5;
+  b.solid_volume_large = 0.2;
+  b.mass               = 9;
+  b.mass_large         = 6;
+  b.momentum[1]        = 3 * 0.2 + 3 * 0.4 - 3 * 0.1;
+  b.momentum_large[1]  = 3 * 0.2 + 3 * 0.4;
+  for (int a = 0; a < 3; ++a)
+    b.contact[a][a] = 1;
+  const auto v = evaluate_bins({b}, ProfileGeometry{}, 1, 1)[0];
+  EXPECT_NEAR(v.phi_large, 0.2, 1e-15);
+  EXPECT_NEAR(v.c_large, 0.4, 1e-15);
+  EXPECT_NEAR(v.w_large, 2.0 / 15.0, 1e-15);
+  EXPECT_NEAR(v.w_small, -4.0 / 15.0, 1e-15);
+}

@@ -15,23 +15,54 @@ namespace granulo::dem
   {
     double samples = 0;
     double lo = 0, hi = 0;   // bin bounds, summed over samples
-    double bin_volume = 0;   // summed over samples
+    double bin_volume = 0;   // summed over samples, wall spheres' volume off
     double solid_volume = 0;
     double mass = 0;
     double momentum[3] = {0, 0, 0};
     double mvv[3][3] = {};   // sum m v_a v_b
     double contact[3][3] = {}; // sum f_a d_b of contacts in the bin
+    // The large species (radius above Scene::large_radius).
+    double solid_volume_large = 0;
+    double mass_large         = 0;
+    double momentum_large[3]  = {0, 0, 0};
 
     void add(const BinSums &o);
   };
 
   /// Sample the current state into @p n_bins bins between @p lo and @p hi.
-  /// Spheres count in the bin of their centre (mobile spheres only), a
-  /// contact in the bin of its contact point; the contact stress is the
-  /// volume average sum f (x) d / V of the bin (Christoffersen et al.
-  /// 1981), the kinetic stress comes from the velocity fluctuations.
+  /// Mass, momentum and kinetic stress count in the bin of a sphere's
+  /// centre (mobile spheres only), a contact in the bin of its contact
+  /// point; the solid volume of a sphere is split among the bins it
+  /// overlaps (sliced by the bin faces), and the volume of glued wall
+  /// spheres inside a bin is taken off the bin's volume (so phi and the
+  /// stresses near a rough wall refer to the space the grains can use). The
+  /// contact stress is the volume average sum f (x) d / V of the bin
+  /// (Christoffersen et al. 1981), the kinetic stress comes from the
+  /// velocity fluctuations.
   std::vector<BinSums> sample_bins(const Scene &scene, unsigned int n_bins,
                                    double lo, double hi);
+
+  /// What one wall group feels and how the grains next to it move, summed
+  /// over samples. Forces are those of the grains on the wall's spheres;
+  /// "grains next to the wall" are the mobile spheres touching one of them.
+  struct WallSums
+  {
+    double samples = 0;
+    double surface = 0;       // radius (annulus) or height of the wall surface facing the grains
+    double area = 0;          // its area
+    double normal_force = 0;  // along the wall normal pointing away from the grains
+    double flow_force = 0;    // along the flow (plane walls)
+    double torque = 0;        // about the cell axis (annulus), N m
+    double grains = 0;        // number of grains touching
+    double grain_mass = 0;
+    double grain_momentum = 0; // sum m v_flow of the grains touching
+    double wall_momentum = 0;  // sum m v_wall,flow at those grains
+
+    void add(const WallSums &o);
+  };
+
+  /// Sample the wall groups of @p scene (empty without a neighbour list).
+  std::vector<WallSums> sample_walls(const Scene &scene);
 
   /// Per-bin quantities of a set of sums (one block or the whole window).
   ///
@@ -53,6 +84,11 @@ namespace granulo::dem
     double coordinate, phi, velocity[3], fluctuation[3], stress[3][3];
     double P, mu, gamma_dot, I, g;
     double tau, tau_bar, mu_normal, N_1, N_2;
+    /// Bidisperse: volume fraction of the large species phi_L, its share of
+    /// the solid c_L = phi_L / phi, and each species' mean velocity along
+    /// the gradient relative to the mixture's (mass-weighted), the
+    /// segregation velocities w_L, w_S (NaN where a species is absent).
+    double phi_large, c_large, w_large, w_small;
   };
 
   /// The stress invariants of BinValues from a (symmetrised) stress
@@ -73,27 +109,65 @@ namespace granulo::dem
   /// stress entries are set; velocities and rates are NaN.
   BinValues whole_domain(const std::vector<BinSums> &sums);
 
-  /// Sums of the steady window, split into blocks for error bars.
+  /// Linear trend of a sequence of block means (block index as abscissa):
+  /// `drift` is the change of the fitted line from the first to the last
+  /// block, `error` its standard error from the scatter of the block means
+  /// about the line. Steady: |drift| <= 2 error (needs 3 blocks or more).
+  struct Trend
+  {
+    double mean = 0, drift = 0, error = 0;
+    bool   steady = true;
+  };
+  Trend linear_trend(const std::vector<double> &block_means);
+
+  /// Sums of the sampled part of a run in consecutive segments of equal
+  /// numbers of samples; the averaging window is a tail of segments
+  /// [first, n_segments), cut into n_blocks blocks of consecutive segments
+  /// for the error bars.
   class ProfileAccumulator
   {
   public:
     ProfileAccumulator() = default;
-    ProfileAccumulator(unsigned int n_bins, unsigned int n_blocks);
+    ProfileAccumulator(unsigned int n_bins, unsigned int n_blocks, unsigned int n_segments);
 
-    void add(unsigned int block, const std::vector<BinSums> &sample);
+    void add(unsigned int segment, const std::vector<BinSums> &sample);
+    void add_walls(unsigned int segment, const std::vector<WallSums> &sample);
     bool empty() const;
 
-    /// profile.csv: coordinate then each quantity with its block error.
+    /// Wall sums of the blocks of the window from segment @p first.
+    std::vector<std::vector<WallSums>> window_wall_blocks(unsigned int first) const;
+
+    /// The blocks of the window from segment @p first (those with samples).
+    std::vector<std::vector<BinSums>> window_blocks(unsigned int first) const;
+
+    /// profile.csv of the window from segment @p first: coordinate then
+    /// each quantity with its block error. @p window_duration (s) gives
+    /// each bin's mean displacement along the flow over the window.
     void write_csv(const std::string &file, const ProfileGeometry &geometry,
-                   double mean_diameter, double density) const;
+                   double mean_diameter, double density, unsigned int first,
+                   double window_duration) const;
 
     void write(std::ostream &out) const;
     void read(std::istream &in);
 
-    unsigned int n_bins = 0, n_blocks = 0;
-    std::vector<BinSums> sums; // n_blocks x n_bins
-
+    unsigned int n_bins = 0, n_blocks = 0, n_segments = 0, n_walls = 0;
+    std::vector<BinSums>  sums;  // n_segments x n_bins
+    std::vector<WallSums> walls; // n_segments x n_walls
   };
+
+  /// The steadiness test of the averaging window: the earliest tail of
+  /// segments, from a start among [0, n_segments - min_segments], whose
+  /// block means of the whole-domain phi, P and mu all show no linear
+  /// trend beyond their errors (Trend::steady). If none passes, the
+  /// shortest window, marked not steady.
+  struct WindowChoice
+  {
+    unsigned int first  = 0;
+    bool         tested = false; // fewer than 3 blocks: no test possible
+    bool         steady = true;
+    Trend        phi, P, mu;
+  };
+  WindowChoice choose_steady_window(const ProfileAccumulator &profile, unsigned int min_segments);
 
   /// Mean and standard error of the mean over blocks.
   struct MeanError

@@ -51,6 +51,8 @@ namespace granulo::dem
     double            min_steps_per_contact   = 10;
     double            skin                    = 0.1; // of the largest diameter
     std::uint64_t     n_steps                 = 100000;
+    /// Nominal shear strain of the preparation stage before the n_steps.
+    double            preparation_strain      = 1;
     unsigned int      threads                 = 0;
 
     // Loading

@@ -5,6 +5,7 @@
 #include <granulo/dem/simulation.h>
 
 #include <array>
+#include <limits>
 #include <utility>
 #include <vector>
 
@@ -19,6 +20,10 @@ namespace granulo::dem
     int    gradient_axis = 1;
     int    flow_axis     = 0;
     double axis_x = 0, axis_y = 0;
+    /// Lees–Edwards box (periodic along the gradient): the image of a bin
+    /// one period L higher moves faster by lees_edwards_rate * L along the
+    /// flow. Zero otherwise.
+    double lees_edwards_rate = 0;
   };
 
   /// A ready-to-run simulation and what the driver needs to measure it.
@@ -28,6 +33,10 @@ namespace granulo::dem
     Simulation      sim;
     ProfileGeometry geometry;
     double          mean_diameter = 0;
+    /// Spheres of larger radius form the large species of the per-species
+    /// profiles (midway between the small and large radius; infinite for a
+    /// single species).
+    double          large_radius  = std::numeric_limits<double>::infinity();
     double          density       = 0;
     int bottom_wall = -1, top_wall = -1, inner_wall = -1, outer_wall = -1;
     /// annular, fixed outer wall: the radius at which its servo stops.

@@ -1,0 +1,150 @@
+// The averaging window: trend test, choice of a steady window, shear rate
+// across the Lees–Edwards boundary, and a Lees–Edwards run that reaches
+// homogeneous shear.
+
+#include <granulo/dem/profiles.h>
+
+#include "run_helpers.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+using namespace granulo::dem;
+
+// Least squares by hand: y = (1, 2, 4, 4, 4) at x = 0..4 has mean 3,
+// slope sum (x - 2)(y - 3) / sum (x - 2)^2 = 8/10 = 0.8, residuals
+// y - 3 - 0.8 (x - 2) = (-0.4, -0.2, 1, 0.2, -0.6), rss = 1.6, slope error
+// sqrt(1.6 / 3 / 10),
+// drift over the four block spacings 3.2 +- 4 sqrt(1.6/30) = 0.9238: a
+// significant trend. Noise without trend is steady.
+TEST(dem_steady_window, LinearTrendByHand)
+{
+  const Trend t = linear_trend({1, 2, 4, 4, 4});
+  EXPECT_NEAR(t.mean, 3, 1e-12);
+  EXPECT_NEAR(t.drift, 3.2, 1e-12);
+  EXPECT_NEAR(t.error, 4 * std::sqrt(1.6 / 30), 1e-12);
+  EXPECT_FALSE(t.steady);
+  const Trend flat = linear_trend({1, -1, 1, -1, 1, -1});
+  EXPECT_TRUE(flat.steady);
+  EXPECT_FALSE(linear_trend({1, 2, 3, 4}).steady); // exact line: zero error
+}
+
+namespace
+{
+  /// One bin of volume 1 whose contact stress is diag(p, p, p) with
+  /// sigma_xy = mu p and solid fraction phi.
+  std::vector<BinSums> uniform_sample(double p, double mu, double phi)
+  {
+    std::vector<BinSums> s(2);
+    for (auto &b : s)
+      {
+        b.samples      = 1;
+        b.hi           = 1;
+        b.bin_volume   = 1;
+        b.solid_volume = phi;
+        for (int a = 0; a < 3; ++a)
+          b.contact[a][a] = p;
+        b.contact[0][1] = b.contact[1][0] = mu * p;
+      }
+    return s;
+  }
+} // namespace
+
+// 40 segments: phi compacts linearly over the first 16 and is then
+// constant up to a small alternating noise, P and mu are steady. The chosen
+// window starts where the compaction has ended (within a block of it); a
+// run that compacts all along is reported as not steady.
+TEST(dem_steady_window, WindowStartsWhereTheDriftHasEnded)
+{
+  ProfileAccumulator compacting(2, 10, 40), drifting(2, 10, 40);
+  for (unsigned int q = 0; q < 40; ++q)
+    {
+      const double noise = (q % 2 ? 1 : -1) * 1e-4;
+      compacting.add(q, uniform_sample(1e4, 0.45, std::min(0.58, 0.50 + 0.005 * q) + noise));
+      drifting.add(q, uniform_sample(1e4 * (1 + 0.01 * q), 0.45, 0.58 + noise));
+    }
+  const WindowChoice c = choose_steady_window(compacting, 10);
+  EXPECT_TRUE(c.tested);
+  EXPECT_TRUE(c.steady);
+  EXPECT_GE(c.first, 14u);
+  EXPECT_LE(c.first, 20u);
+  EXPECT_NEAR(c.phi.mean, 0.58, 1e-3);
+  const WindowChoice d = choose_steady_window(drifting, 10);
+  EXPECT_TRUE(d.tested);
+  EXPECT_FALSE(d.steady);
+  EXPECT_FALSE(d.P.steady);
+  EXPECT_EQ(d.first, 30u); // the shortest window
+}
+
+// Lees–Edwards: the first and last bins take the central difference with
+// the periodic image of the opposite bin. Four bins of width 1 (period 4)
+// with v = 3 y' + e_k where y' is the bin centre and e = (0.4, 0, 0, -0.4)
+// a deviation of the end bins: bin 0 then has (v_1 - (v_3 - 3 * 4)) / 2 =
+// ((4.5) - (10.5 - 0.4 - 12)) / 2 = 3.2, bin 3 (v_0 + 12 - v_2) / 2 = 3.2;
+// a one-sided difference would give 2.6.
+TEST(dem_steady_window, LeesEdwardsEndBinsUseThePeriodicImage)
+{
+  std::vector<BinSums> sums(4);
+  const double         e[4] = {0.4, 0, 0, -0.4};
+  for (int k = 0; k < 4; ++k)
+    {
+      BinSums &b    = sums[k];
+      b.samples     = 1;
+      b.lo          = k;
+      b.hi          = k + 1;
+      b.bin_volume  = 1;
+      b.mass        = 1;
+      b.momentum[0] = 3 * (k + 0.5) + e[k];
+      for (int a = 0; a < 3; ++a)
+        b.contact[a][a] = 1;
+    }
+  ProfileGeometry le{false, 1, 0, 0, 0, 3.0};
+  const auto      v = evaluate_bins(sums, le, 1, 1);
+  EXPECT_NEAR(v[0].gamma_dot, 3.2, 1e-12);
+  EXPECT_NEAR(v[1].gamma_dot, (7.5 - (1.5 + 0.4)) / 2, 1e-12);
+  EXPECT_NEAR(v[3].gamma_dot, 3.2, 1e-12);
+  ProfileGeometry walls{false, 1, 0, 0, 0, 0.0};
+  EXPECT_NEAR(evaluate_bins(sums, walls, 1, 1)[0].gamma_dot, 4.5 - 1.9, 1e-12);
+}
+
+// A small Lees–Edwards box (300 spheres, 7 x 5.5 x 7 diameters, I = 0.1,
+// P = 10 kPa) prepared over 2 strain units and sheared for 10 more reaches
+// homogeneous shear: every bin's shear rate is within 5 % of the imposed
+// 100 1/s, sigma_xy is the same in every bin within two error bars, the
+// servo holds P, and the window is found steady.
+TEST(dem_steady_window, LeesEdwardsRunReachesHomogeneousShear)
+{
+  auto prm               = test::small_simple_shear("homogeneous");
+  prm.n_particles        = 300;
+  prm.box_x_diameters    = 7;
+  prm.box_z_diameters    = 7;
+  prm.preparation_strain = 2;
+  prm.n_steps            = 100000;
+  prm.sample_interval    = 100;
+  prm.time_series_interval = 100;
+  prm.averaging_start    = 0;
+  prm.n_bins             = 5;
+  ASSERT_TRUE(test::run(prm));
+  const std::string file    = prm.output_directory + "/profile.csv";
+  const auto        rate    = test::csv_column(file, "gamma_dot");
+  const auto        sxy     = test::csv_column(file, "s_xy");
+  const auto        sxy_err = test::csv_column(file, "s_xy_err");
+  const double      imposed = 0.1 * std::sqrt(1e4 / 2500) / 0.002;
+  ASSERT_EQ(rate.size(), 5u);
+  double mean_sxy = 0;
+  for (std::size_t k = 0; k < 5; ++k)
+    {
+      EXPECT_NEAR(rate[k], imposed, 0.05 * imposed) << "bin " << k;
+      mean_sxy += sxy[k] / 5;
+    }
+  for (std::size_t k = 0; k < 5; ++k)
+    {
+      EXPECT_GT(sxy_err[k], 0);
+      EXPECT_LE(std::abs(sxy[k] - mean_sxy), 2 * sxy_err[k]) << "bin " << k;
+    }
+  const auto s = test::summary(prm);
+  EXPECT_EQ(s["preparation_steps"], 20000);
+  EXPECT_TRUE(s["window"]["steady"].get<bool>());
+  EXPECT_NEAR(double(s["steady"]["P"]["mean"]), 1e4, 200);
+}
