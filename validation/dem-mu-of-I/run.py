@@ -3,7 +3,8 @@
 
 Runs prm/dem-simple-shear.prm (2,000 bidisperse spheres, d_S = 2 mm,
 d_L = 3 mm, mu_p = 0.5, e = 0.7, k_n = 1e5 N/m, P = 10 kPa) at several
-inertial numbers, each over 8 strain units averaged from strain 3.2, and
+inertial numbers, each prepared over 2 strain units and run for 8 more
+(the window chosen by the steadiness test), and
 writes mu_of_I.csv (I, mu, phi with block errors).
 
 usage: validation/dem-mu-of-I/run.py [--build build-dem] [--strain 8]
