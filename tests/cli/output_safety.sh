@@ -16,6 +16,7 @@ base="$src/prm/couette-1d-nonlocal.prm"
 dem_prm="$src/prm/dem-simple-shear.prm"
 quick_dem=(--set "Particles/Number of particles=200" --set "Integration/Number of steps=200"
            --set "Integration/Preparation strain=0"
+           --set "Simple shear/Box length x=8" --set "Simple shear/Box length z=8"
            --set "Output/Snapshot interval=0" --set "Checkpoint/Interval=0"
            --set "Output/Sample interval=50")
 
