@@ -37,7 +37,23 @@ function(granulo_setup_target target)
   endif()
 endfunction()
 
-# Start-up time: deal.II pulls in ~200 shared libraries, and the dynamic
+# Targets that must not load deal.II (the granulo executable, the DEM and
+# the core library it uses): deal.II's compile flags (so the DEM's code is
+# the same as before the split, bit for bit), but neither its include
+# paths nor its libraries.
+function(granulo_setup_plain_target target)
+  if(CMAKE_BUILD_TYPE STREQUAL "Debug")
+    separate_arguments(_flags UNIX_COMMAND "${DEAL_II_CXX_FLAGS} ${DEAL_II_CXX_FLAGS_DEBUG}")
+    target_compile_definitions(${target} PRIVATE DEBUG)
+  else()
+    separate_arguments(_flags UNIX_COMMAND "${DEAL_II_CXX_FLAGS} ${DEAL_II_CXX_FLAGS_RELEASE}")
+    target_compile_definitions(${target} PRIVATE NDEBUG)
+  endif()
+  target_compile_options(${target} PRIVATE ${_flags})
+  target_include_directories(${target} PUBLIC ${PROJECT_SOURCE_DIR}/include)
+endfunction()
+
+# Start-up time (granulo-fem): deal.II pulls in ~200 shared libraries, and the dynamic
 # loader resolves ~320,000 symbols at start, each by walking the libraries
 # in load order. Loading first the libraries that define most of them
 # (cmake/startup_library_order.txt, made by the script next to it) cuts
@@ -65,7 +81,8 @@ if(GRANULO_ORDER_STARTUP_LIBRARIES AND UNIX AND NOT APPLE)
   message(STATUS "granulo: ${_n} shared libraries listed first for start-up")
 endif()
 
-# Library dependency order: core <- fem, core <- dem, app uses all.
+# Library dependency order: core <- core_dealii <- fem, core <- dem;
+# app: granulo (core, dem; no deal.II) and granulo-fem (fem).
 add_subdirectory(source/core)
 add_subdirectory(source/fem)
 if(EXISTS ${PROJECT_SOURCE_DIR}/source/dem/CMakeLists.txt)

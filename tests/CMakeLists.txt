@@ -10,6 +10,15 @@ function(granulo_add_gtest name)
                        DISCOVERY_TIMEOUT 60)
 endfunction()
 
+# The same for tests of the libraries that do not use deal.II.
+function(granulo_add_plain_gtest name)
+  add_executable(${name} ${ARGN})
+  granulo_setup_plain_target(${name})
+  target_link_libraries(${name} GTest::gtest_main)
+  gtest_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+                       DISCOVERY_TIMEOUT 60)
+endfunction()
+
 set(GRANULO_EXECUTABLE $<TARGET_FILE:granulo>)
 
 foreach(dir core fem dem cli)

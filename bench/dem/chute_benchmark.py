@@ -9,7 +9,7 @@ of particle-steps per second (time loop only for both codes: LAMMPS "Loop
 time", granulo summary.json loop_time_s) and the granulo/LAMMPS ratio per core.
 
 usage: bench/dem/chute_benchmark.py [--build build-dem] [--steps 2000]
-                                    [--scene /work/shared/bench/lammps-chute]
+                                    [--scene bench/dem/lammps-chute]
 """
 import argparse
 import json
@@ -27,7 +27,7 @@ ap = argparse.ArgumentParser()
 ap.add_argument("--build", default=os.path.join(root, "build-dem"))
 ap.add_argument("--steps", type=int, default=2000)
 ap.add_argument("--thesis-steps", type=int, default=20000)
-ap.add_argument("--scene", default="/work/shared/bench/lammps-chute")
+ap.add_argument("--scene", default=os.path.join(here, "lammps-chute"))
 ap.add_argument("--repeat", type=int, default=1, help="best of N runs")
 args = ap.parse_args()
 

@@ -1,29 +1,85 @@
 // granulo: one executable, one sub-command per task. This file only
 // dispatches; each library declares and runs its own command.
-
-#include <deal.II/base/parameter_handler.h>
+//
+// The executable does not link deal.II: the DEM commands run here, with
+// granulo's own parameter reader, and start in milliseconds; the
+// finite-element commands (include/granulo/fem/commands.h) are run by the
+// `granulo-fem` helper executable, which this one replaces itself with.
 
 #include <granulo/core/command.h>
 #include <granulo/core/input_error.h>
-#include <granulo/core/parameter_io.h>
+#include <granulo/core/parameter_handler.h>
 #include <granulo/fem/commands.h>
 #ifdef GRANULO_HAVE_DEM
 #  include <granulo/dem/command.h>
 #endif
 
+#include <cerrno>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
 #include <iostream>
 #include <string>
 #include <vector>
 
+#include <unistd.h>
+
 namespace
 {
-  std::vector<granulo::core::Command> all_commands()
+  /// OpenMP threads wait passively (sleep in the kernel) at barriers
+  /// unless the user chose otherwise. With libgomp's default (spin about
+  /// 300,000 times first) a run whose cores are shared with another
+  /// process loses most of its time to spinning threads that wait for a
+  /// descheduled one: two 2-thread runs on 2 cores each ran ~10x slower
+  /// than alone. libgomp reads its environment in its own initializer,
+  /// before main(); a function in the executable's .preinit_array runs
+  /// before every shared library's initializer, so it is set here.
+  void choose_openmp_wait_policy(int, char **, char **)
   {
-    std::vector<granulo::core::Command> commands;
-    commands.push_back(granulo::fem::make_solve_command());
+    if (!std::getenv("OMP_WAIT_POLICY") && !std::getenv("GOMP_SPINCOUNT"))
+      ::setenv("OMP_WAIT_POLICY", "passive", 0);
+  }
+  __attribute__((section(".preinit_array"), used)) void (*const preinit_openmp)(
+    int, char **, char **) = &choose_openmp_wait_policy;
+
+  /// Replace this process by the granulo-fem helper (same arguments),
+  /// which lives in ../libexec/ next to this executable's folder.
+  [[noreturn]] void exec_fem_helper(char **argv)
+  {
+    std::error_code ec;
+    const auto      self = std::filesystem::read_symlink("/proc/self/exe", ec);
+    const auto helper = (self.parent_path().parent_path() / "libexec" / "granulo-fem").string();
+    ::execv(helper.c_str(), argv);
+    throw granulo::core::InputError("the finite-element commands need '" + helper +
+                                    "', which cannot be started: " + std::strerror(errno) +
+                                    " (build the target granulo-fem)");
+  }
+
+  /// Commands that run in this executable.
+  std::vector<granulo::core::LightCommand> light_commands()
+  {
+    std::vector<granulo::core::LightCommand> commands;
 #ifdef GRANULO_HAVE_DEM
     commands.push_back(granulo::dem::make_dem_command());
 #endif
+    return commands;
+  }
+
+  struct Listed
+  {
+    std::string name, summary;
+    bool        fem;
+  };
+
+  /// Every command, in the order of `granulo --help`.
+  std::vector<Listed> all_commands()
+  {
+    std::vector<Listed> commands;
+#define GRANULO_LIST_FEM_COMMAND(name, summary) commands.push_back({#name, summary, true});
+    GRANULO_FEM_COMMANDS(GRANULO_LIST_FEM_COMMAND)
+#undef GRANULO_LIST_FEM_COMMAND
+    for (const auto &c : light_commands())
+      commands.push_back({c.name, c.summary, false});
     return commands;
   }
 
@@ -35,9 +91,16 @@ namespace
       out << "  " << c.name << "\t" << c.summary << "\n";
   }
 
-  const granulo::core::Command *find_command(
-    const std::vector<granulo::core::Command> &commands,
-    const std::string                         &name)
+  const Listed *find_command(const std::vector<Listed> &commands, const std::string &name)
+  {
+    for (const auto &c : commands)
+      if (c.name == name)
+        return &c;
+    return nullptr;
+  }
+
+  const granulo::core::LightCommand *find_light_command(
+    const std::vector<granulo::core::LightCommand> &commands, const std::string &name)
   {
     for (const auto &c : commands)
       if (c.name == name)
@@ -49,7 +112,6 @@ namespace
 int main(int argc, char **argv)
 {
   const std::vector<std::string> args(argv + 1, argv + argc);
-  const auto                     commands = all_commands();
 
   if (args.empty() || args[0] == "--help" || args[0] == "-h")
     {
@@ -57,59 +119,32 @@ int main(int argc, char **argv)
       return args.empty() ? 2 : 0;
     }
 
-  try
-    {
-      if (args[0] == "--print-parameters")
-        {
-          if (args.size() != 2 || !find_command(commands, args[1]))
-            throw granulo::core::InputError(
-              "--print-parameters needs one command name (see granulo --help)");
-          dealii::ParameterHandler prm;
-          find_command(commands, args[1])->declare_parameters(prm);
-          prm.print_parameters(std::cout,
-                               dealii::ParameterHandler::OutputStyle::PRM);
-          return 0;
-        }
+  return granulo::core::run_reporting_errors([&]() {
+    const auto  commands = all_commands();
+    const bool  print    = args[0] == "--print-parameters";
+    if (print && (args.size() != 2 || !find_command(commands, args[1])))
+      throw granulo::core::InputError(
+        "--print-parameters needs one command name (see granulo --help)");
+    const Listed *command = find_command(commands, print ? args[1] : args[0]);
+    if (!command)
+      throw granulo::core::InputError("unknown command '" + args[0] + "' (see granulo --help)");
+    if (command->fem)
+      exec_fem_helper(argv); // does not return
 
-      const auto *command = find_command(commands, args[0]);
-      if (!command)
-        throw granulo::core::InputError("unknown command '" + args[0] +
-                                        "' (see granulo --help)");
-      if (args.size() < 2)
-        throw granulo::core::InputError(command->name +
-                                        ": missing parameter file");
-      const std::string        prm_file = args[1];
-      std::vector<std::string> overrides;
-      for (std::size_t i = 2; i < args.size(); ++i)
-        {
-          if (args[i] == "--set" && i + 1 < args.size())
-            overrides.push_back(args[++i]);
-          else if (args[i].rfind("--set=", 0) == 0)
-            overrides.push_back(args[i].substr(6));
-          else
-            throw granulo::core::InputError("unexpected argument '" +
-                                            args[i] + "'");
-        }
-
-      dealii::ParameterHandler prm;
-      command->declare_parameters(prm);
-      granulo::core::read_parameters(prm, prm_file, overrides);
-      return command->run(prm, prm_file);
-    }
-  catch (const granulo::core::InputError &e)
-    {
-      std::cerr << "granulo: error: " << e.what() << std::endl;
-      return 1;
-    }
-  catch (const granulo::core::SolveError &e)
-    {
-      std::cerr << "granulo: solve failed: " << e.what() << std::endl;
-      return 3;
-    }
-  catch (const std::exception &e)
-    {
-      std::cerr << "granulo: error: "
-                << granulo::core::one_line(e.what()) << std::endl;
-      return 1;
-    }
+    const auto  light = light_commands();
+    const auto *c     = find_light_command(light, command->name);
+    granulo::core::ParameterHandler prm;
+    c->declare_parameters(prm);
+    if (print)
+      {
+        prm.print_parameters(std::cout, granulo::core::ParameterHandler::OutputStyle::PRM);
+        return 0;
+      }
+    const auto a = granulo::core::parse_command_arguments(
+      c->name, std::vector<std::string>(args.begin() + 1, args.end()));
+    prm.parse_input(a.prm_file);
+    for (const auto &o : a.overrides)
+      prm.apply_override(o);
+    return c->run(prm, a.prm_file);
+  });
 }

@@ -1,4 +1,5 @@
 #include <granulo/core/input_error.h>
+#include <granulo/core/parameter_io.h>
 
 #include <sstream>
 
@@ -23,5 +24,14 @@ namespace granulo::core
         result += word;
       }
     return result;
+  }
+
+  void require(bool               condition,
+               const std::string &filename,
+               const std::string &entry,
+               const std::string &message)
+  {
+    if (!condition)
+      throw InputError(filename + ": " + entry + ": " + message);
   }
 } // namespace granulo::core

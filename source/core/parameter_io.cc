@@ -4,6 +4,10 @@
 #include <granulo/core/input_error.h>
 #include <granulo/core/parameter_io.h>
 
+#include <nlohmann/json.hpp>
+
+#include <cctype>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -35,6 +39,54 @@ namespace granulo::core
     }
   } // namespace
 
+  namespace
+  {
+    /// deal.II stores names mangled (every character other than a letter
+    /// or digit as '_' and two hex digits); undo it when it was done.
+    std::string demangle(const std::string &s)
+    {
+      std::string out;
+      for (std::size_t i = 0; i < s.size(); ++i)
+        if (s[i] == '_' && i + 2 < s.size() &&
+            std::isxdigit(static_cast<unsigned char>(s[i + 1])) &&
+            std::isxdigit(static_cast<unsigned char>(s[i + 2])))
+          {
+            out += static_cast<char>(std::stoi(s.substr(i + 1, 2), nullptr, 16));
+            i += 2;
+          }
+        else
+          out += s[i];
+      return out;
+    }
+
+    /// Resolve, in @p prm, every relative path of an input-file entry
+    /// (Patterns::FileName of type input) against @p folder.
+    void resolve_input_files(dealii::ParameterHandler &prm, const nlohmann::json &tree,
+                             const std::filesystem::path &folder)
+    {
+      for (const auto &[key, node] : tree.items())
+        {
+          if (!node.is_object())
+            continue;
+          const std::string name = demangle(key);
+          if (node.contains("value") && node.contains("pattern_description"))
+            {
+              const std::string pattern = node["pattern_description"].get<std::string>();
+              const std::string value   = node["value"].get<std::string>();
+              if (pattern.rfind("[FileName", 0) == 0 && pattern.find("input") != std::string::npos &&
+                  !value.empty() && std::filesystem::path(value).is_relative())
+                prm.set(name, (folder / value).lexically_normal().string());
+            }
+          else
+            {
+              prm.enter_subsection(name);
+              resolve_input_files(prm, node, folder);
+              prm.leave_subsection();
+            }
+        }
+    }
+  } // namespace
+
   void read_parameters(dealii::ParameterHandler       &prm,
                        const std::string              &filename,
                        const std::vector<std::string> &overrides)
@@ -45,6 +97,13 @@ namespace granulo::core
     try
       {
         prm.parse_input(in, filename);
+        // A relative input file in a parameter file is relative to the
+        // folder of that file (one given with --set, to the working folder).
+        std::ostringstream tree;
+        prm.print_parameters(tree, dealii::ParameterHandler::OutputStyle::JSON);
+        const auto folder = std::filesystem::path(filename).parent_path();
+        resolve_input_files(prm, nlohmann::json::parse(tree.str()),
+                            folder.empty() ? std::filesystem::path(".") : folder);
       }
     catch (const dealii::ExceptionBase &e)
       {
@@ -85,12 +144,4 @@ namespace granulo::core
       prm.leave_subsection();
   }
 
-  void require(bool               condition,
-               const std::string &filename,
-               const std::string &entry,
-               const std::string &message)
-  {
-    if (!condition)
-      throw InputError(filename + ": " + entry + ": " + message);
-  }
 } // namespace granulo::core

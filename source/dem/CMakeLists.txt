@@ -1,6 +1,5 @@
 # Embedded DEM: plain C++ with OpenMP below the application; depends on
-# granulo_core only (never on granulo_fem). Only parameters.cc includes
-# deal.II headers.
+# granulo_core only (never on granulo_fem or deal.II).
 add_library(granulo_dem STATIC
   particles.cc
   neighbor_list.cc
@@ -13,7 +12,7 @@ add_library(granulo_dem STATIC
   run.cc
   parameters.cc
   command.cc)
-granulo_setup_target(granulo_dem)
+granulo_setup_plain_target(granulo_dem)
 target_link_libraries(granulo_dem granulo_core nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX)
 
 # The time loop: full optimisation, and sqrt without the errno branch (it

@@ -1,9 +1,9 @@
-// Every entry of `granulo dem`, declared and parsed in one place (the only
-// DEM translation unit that includes deal.II).
-
-#include <deal.II/base/parameter_handler.h>
+// Every entry of `granulo dem`, declared and parsed in one place, with
+// granulo's own reader of deal.II-format parameter files (the DEM does not
+// load deal.II).
 
 #include <granulo/core/input_error.h>
+#include <granulo/core/parameter_handler.h>
 #include <granulo/core/parameter_io.h>
 #include <granulo/dem/parameters.h>
 
@@ -11,14 +11,16 @@
 
 namespace granulo::dem
 {
-  using dealii::Patterns::Bool;
-  using dealii::Patterns::Double;
-  using dealii::Patterns::Integer;
-  using dealii::Patterns::List;
-  using dealii::Patterns::Selection;
-  using dealii::Patterns::Anything;
+  using core::ParameterHandler;
+  using core::Patterns::Anything;
+  using core::Patterns::Bool;
+  using core::Patterns::Double;
+  using core::Patterns::FileName;
+  using core::Patterns::Integer;
+  using core::Patterns::List;
+  using core::Patterns::Selection;
 
-  void declare_parameters(dealii::ParameterHandler &prm)
+  void declare_parameters(ParameterHandler &prm)
   {
     prm.declare_entry("Scene", "simple-shear",
                       Selection("simple-shear|plane-shear-gravity|annular|lammps-data|lammps-dump"),
@@ -134,11 +136,11 @@ namespace granulo::dem
     prm.leave_subsection();
 
     prm.enter_subsection("LAMMPS");
-    prm.declare_entry("Data file", "", Anything(), "LAMMPS data file (atom_style sphere), Scene = lammps-data.");
-    prm.declare_entry("Dump file", "", Anything(),
+    prm.declare_entry("Data file", "", FileName(), "LAMMPS data file (atom_style sphere), Scene = lammps-data.");
+    prm.declare_entry("Dump file", "", FileName(),
                       "LAMMPS text dump (id type x y z vx vy vz radius [c_s[1..6] from "
                       "compute stress/atom NULL virial]), Scene = lammps-dump.");
-    prm.declare_entry("Contact dump file", "", Anything(),
+    prm.declare_entry("Contact dump file", "", FileName(),
                       "Optional LAMMPS local dump with the contacts of the frames of Dump file "
                       "(ENTRIES id_I id_J fx fy fz: compute property/local patom1 patom2 and "
                       "compute pair/local fx fy fz); the contact stress then comes from it.");
@@ -185,7 +187,7 @@ namespace granulo::dem
     int axis(const std::string &a) { return a == "x" ? 0 : (a == "y" ? 1 : 2); }
   } // namespace
 
-  RunParameters parse_parameters(dealii::ParameterHandler &prm, const std::string &file)
+  RunParameters parse_parameters(ParameterHandler &prm, const std::string &file)
   {
     RunParameters p;
     p.prm_file = file;

@@ -11,3 +11,5 @@ add_test(NAME cli.example_plane_shear_gravity
                  --set Output/Directory=${CMAKE_CURRENT_BINARY_DIR}/plane-shear)
 add_test(NAME cli.output_safety
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/output_safety.sh $<TARGET_FILE:granulo> ${PROJECT_SOURCE_DIR})
+add_test(NAME cli.executables
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/executables.sh $<TARGET_FILE:granulo> ${PROJECT_SOURCE_DIR})

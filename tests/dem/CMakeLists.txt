@@ -1,4 +1,4 @@
-granulo_add_gtest(dem_tests
+granulo_add_plain_gtest(dem_tests
   contact_test.cc
   motion_test.cc
   lees_edwards_test.cc

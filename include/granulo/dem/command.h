@@ -6,7 +6,7 @@
 namespace granulo::dem
 {
   /// `granulo dem FILE.prm`: run a DEM scene (see --print-parameters dem).
-  core::Command make_dem_command();
+  core::LightCommand make_dem_command();
 } // namespace granulo::dem
 
 #endif

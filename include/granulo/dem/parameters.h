@@ -5,7 +5,7 @@
 
 #include <string>
 
-namespace dealii
+namespace granulo::core
 {
   class ParameterHandler;
 }
@@ -13,11 +13,11 @@ namespace dealii
 namespace granulo::dem
 {
   /// Declare every DEM entry, with unit and range in its documentation.
-  void declare_parameters(dealii::ParameterHandler &prm);
+  void declare_parameters(core::ParameterHandler &prm);
 
   /// Read the declared entries; InputError names @p prm_file and the entry
   /// for values that are valid for their pattern but not together.
-  RunParameters parse_parameters(dealii::ParameterHandler &prm, const std::string &prm_file);
+  RunParameters parse_parameters(core::ParameterHandler &prm, const std::string &prm_file);
 } // namespace granulo::dem
 
 #endif

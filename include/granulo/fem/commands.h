@@ -3,6 +3,14 @@
 
 #include <granulo/core/command.h>
 
+/// The finite-element commands, one line each: X(name, one-line summary).
+/// `granulo --help` lists them without loading deal.II; `granulo NAME ...`
+/// starts the `granulo-fem` helper (source/app/fem_main.cc), which runs
+/// granulo::fem::make_NAME_command() declared below. To add a command:
+/// declare its make_..._command() here, add its line to this list.
+#define GRANULO_FEM_COMMANDS(X) \
+  X(solve, "steady continuum solve (local mu(I) or non-local fluidity)")
+
 namespace granulo::fem
 {
   /// `granulo solve`: steady continuum (local or non-local) solve.

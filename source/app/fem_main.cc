@@ -1,0 +1,64 @@
+// granulo-fem: the finite-element commands of granulo, in their own
+// executable because they need deal.II (about 200 shared libraries, 0.3 s
+// and 150 MiB before main). The `granulo` executable starts it for these
+// commands only (source/app/main.cc); it takes the same arguments.
+
+#include <deal.II/base/parameter_handler.h>
+
+#include <granulo/core/command.h>
+#include <granulo/core/input_error.h>
+#include <granulo/core/parameter_io.h>
+#include <granulo/fem/commands.h>
+
+#include <iostream>
+#include <string>
+#include <vector>
+
+namespace
+{
+  std::vector<granulo::core::Command> fem_commands()
+  {
+    std::vector<granulo::core::Command> commands;
+#define GRANULO_ADD_FEM_COMMAND(name, summary_text)                     \
+  {                                                                     \
+    granulo::core::Command c = granulo::fem::make_##name##_command();  \
+    c.summary                = summary_text;                            \
+    commands.push_back(c);                                              \
+  }
+    GRANULO_FEM_COMMANDS(GRANULO_ADD_FEM_COMMAND)
+#undef GRANULO_ADD_FEM_COMMAND
+    return commands;
+  }
+} // namespace
+
+int main(int argc, char **argv)
+{
+  const std::vector<std::string> args(argv + 1, argv + argc);
+  const auto                     commands = fem_commands();
+  const auto find = [&](const std::string &name) -> const granulo::core::Command * {
+    for (const auto &c : commands)
+      if (c.name == name)
+        return &c;
+    return nullptr;
+  };
+
+  return granulo::core::run_reporting_errors([&]() {
+    if (args.size() == 2 && args[0] == "--print-parameters" && find(args[1]))
+      {
+        dealii::ParameterHandler prm;
+        find(args[1])->declare_parameters(prm);
+        prm.print_parameters(std::cout, dealii::ParameterHandler::OutputStyle::PRM);
+        return 0;
+      }
+    const auto *command = args.empty() ? nullptr : find(args[0]);
+    if (!command)
+      throw granulo::core::InputError(
+        "granulo-fem runs the finite-element commands of granulo; see granulo --help");
+    const auto a = granulo::core::parse_command_arguments(
+      command->name, std::vector<std::string>(args.begin() + 1, args.end()));
+    dealii::ParameterHandler prm;
+    command->declare_parameters(prm);
+    granulo::core::read_parameters(prm, a.prm_file, a.overrides);
+    return command->run(prm, a.prm_file);
+  });
+}

@@ -1,0 +1,3 @@
+granulo_add_plain_gtest(core_tests
+  parameter_handler_test.cc)
+target_link_libraries(core_tests granulo_core)
