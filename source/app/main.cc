@@ -29,18 +29,20 @@ namespace
   /// OpenMP threads wait passively (sleep in the kernel) at barriers
   /// unless the user chose otherwise. With libgomp's default (spin about
   /// 300,000 times first) a run whose cores are shared with another
-  /// process loses most of its time to spinning threads that wait for a
-  /// descheduled one: two 2-thread runs on 2 cores each ran ~10x slower
-  /// than alone. libgomp reads its environment in its own initializer,
-  /// before main(); a function in the executable's .preinit_array runs
-  /// before every shared library's initializer, so it is set here.
-  void choose_openmp_wait_policy(int, char **, char **)
+  /// process loses most of its time to threads spinning for a descheduled
+  /// one: two 2-thread runs on 2 cores each ran ~10x slower than alone.
+  /// libgomp reads its environment when it is loaded, before main() (and
+  /// glibc resets the environment after .preinit_array functions), so the
+  /// process starts itself again with the policy set (about 2 ms). Returns
+  /// only if the policy is already chosen or the restart failed.
+  void choose_openmp_wait_policy(char **argv)
   {
-    if (!std::getenv("OMP_WAIT_POLICY") && !std::getenv("GOMP_SPINCOUNT"))
-      ::setenv("OMP_WAIT_POLICY", "passive", 0);
+    if (std::getenv("OMP_WAIT_POLICY") || std::getenv("GOMP_SPINCOUNT"))
+      return;
+    ::setenv("OMP_WAIT_POLICY", "passive", 1);
+    ::execv("/proc/self/exe", argv);
+    ::unsetenv("OMP_WAIT_POLICY"); // could not restart: libgomp keeps its default
   }
-  __attribute__((section(".preinit_array"), used)) void (*const preinit_openmp)(
-    int, char **, char **) = &choose_openmp_wait_policy;
 
   /// Replace this process by the granulo-fem helper (same arguments),
   /// which lives in ../libexec/ next to this executable's folder.
@@ -131,6 +133,8 @@ int main(int argc, char **argv)
     if (command->fem)
       exec_fem_helper(argv); // does not return
 
+    if (!print)
+      choose_openmp_wait_policy(argv);
     const auto  light = light_commands();
     const auto *c     = find_light_command(light, command->name);
     granulo::core::ParameterHandler prm;
