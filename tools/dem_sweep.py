@@ -120,7 +120,7 @@ def main():
     columns = [entry for entry, _ in varied] + [c for name in names for c in (name, name + "_err")] + ["folder"]
     tmp = os.path.join(args.output, ".sweep.csv.partial")
     with open(tmp, "w", newline="") as f:
-        w = csv.DictWriter(f, fieldnames=columns)
+        w = csv.DictWriter(f, fieldnames=columns, lineterminator="\n")
         w.writeheader()
         for row in rows:
             w.writerow(row)

@@ -13,3 +13,5 @@ add_test(NAME cli.output_safety
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/output_safety.sh $<TARGET_FILE:granulo> ${PROJECT_SOURCE_DIR})
 add_test(NAME cli.executables
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/executables.sh $<TARGET_FILE:granulo> ${PROJECT_SOURCE_DIR})
+add_test(NAME cli.dem_sweep
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/dem_sweep.sh $<TARGET_FILE:granulo> ${PROJECT_SOURCE_DIR})
