@@ -95,8 +95,8 @@ def thesis(threads):
     return granulo_run(prm, threads, 2 * args.thesis_steps, common + ["--set", "Checkpoint/Restart=true"])
 
 
-t1 = thesis(1)
-t2 = thesis(2)
+t1 = thesis(1) if args.thesis_steps > 0 else None  # --thesis-steps 0: chute only
+t2 = thesis(2) if args.thesis_steps > 0 else None
 
 print("| scene | code | cores | particle-steps/s | per core | granulo / LAMMPS per core |")
 print("|---|---|---|---|---|---|")
@@ -104,8 +104,9 @@ print("| chute (32,000) | LAMMPS | 1 | %.3g | %.3g | |" % (l1[0], l1[0]))
 print("| chute (32,000) | LAMMPS | 2 | %.3g | %.3g | |" % (l2[0], l2[0] / 2))
 print("| chute (32,000) | granulo | 1 | %.3g | %.3g | %.2f |" % (g1[0], g1[0], g1[0] / l1[0]))
 print("| chute (32,000) | granulo | 2 | %.3g | %.3g | %.2f |" % (g2[0], g2[0] / 2, g2[0] / l2[0]))
-print("| thesis (25,000 + walls) | granulo | 1 | %.3g | %.3g | |" % (t1[0], t1[0]))
-print("| thesis (25,000 + walls) | granulo | 2 | %.3g | %.3g | |" % (t2[0], t2[0] / 2))
+if t1:
+    print("| thesis (25,000 + walls) | granulo | 1 | %.3g | %.3g | |" % (t1[0], t1[0]))
+    print("| thesis (25,000 + walls) | granulo | 2 | %.3g | %.3g | |" % (t2[0], t2[0] / 2))
 print()
 print("Same physics check after %d steps: kinetic energy LAMMPS %s, granulo %s; "
       "rotational LAMMPS %s, granulo %s" % (args.steps, l1[1][0] if l1[1] else "?", g1[1][0],
