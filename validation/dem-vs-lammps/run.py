@@ -34,6 +34,12 @@ ap.add_argument("--strain", type=float, default=10.0, help="strain units sheared
 ap.add_argument("--average-from", type=float, default=0.4, help="fraction of the shear run discarded")
 ap.add_argument("--jobs", type=int, default=2, help="concurrent one-core runs")
 ap.add_argument("--work", default=None, help="keep the runs in this folder")
+ap.add_argument("--pairs", default="hooke-history", choices=["hooke-history", "granular-no-tension"],
+                help="LAMMPS contact law (pairs-*.lmp)")
+ap.add_argument("--granulo-strain", type=float, default=None,
+                help="strain units of the granulo runs (default: --strain)")
+ap.add_argument("--granulo-average-from", type=float, default=None,
+                help="fraction of the granulo run discarded (default: --average-from)")
 args = ap.parse_args()
 
 # The material (prm/dem-simple-shear.prm): 2,000 spheres, d_S = 2 mm,
@@ -117,11 +123,12 @@ def lammps_command(phi):
     rate = expected_I(phi) * math.sqrt(1e4 / rho) / d_mean
     Ly = V_solid / (phi * Lx * Lz)
     Ly0 = V_solid / (0.2 * Lx * Lz)
-    nshear = int(args.strain / rate / dt)
-    folder = os.path.join(work, "lammps-%g" % phi)
+    nshear = 100 * int(args.strain / rate / dt / 100)
+    folder = os.path.join(work, "lammps-%s-%g" % (args.pairs, phi))
     os.makedirs(folder, exist_ok=True)
     write_packing(os.path.join(folder, "packing.data"), Ly0, seed=4242)
-    var = dict(Ly=Ly, rate=rate,
+    var = dict(pairs=os.path.join(here, "pairs-%s.lmp" % args.pairs), Ly=Ly, rate=rate,
+               nprofile=int((1 - args.average_from) * nshear / 100),
                gn11=damping_rate(mS, mS), gn12=damping_rate(mS, mL), gn22=damping_rate(mL, mL),
                mu=mu_p, kn=kn, dt=dt, skin=0.1 * dL, ncompress=20000, nrelax=10000,
                nshear=nshear, every=max(100, nshear // 2000))
@@ -141,21 +148,25 @@ def lammps_result(phi, folder, rate):
     mu_blocks = tau_blocks / P_blocks
     I_blocks = rate * d_mean / np.sqrt(P_blocks / rho)
     se = lambda b: b.std(ddof=1) / math.sqrt(len(b))
-    return dict(code="lammps", phi_set=phi, phi=phi, phi_err=0.0, gamma_dot=rate,
+    profile = np.loadtxt(os.path.join(folder, "profile.txt"), skiprows=4)
+    Ly = V_solid / (phi * Lx * Lz)
+    shear_rates = np.diff(profile[:, 3]) / (np.diff(profile[:, 1]) * Ly)  # bins at reduced y
+    return dict(code="lammps-" + args.pairs, phi_set=phi, phi=phi, phi_err=0.0, gamma_dot=rate,
                 P=P, P_err=P_err, mu=mu_blocks.mean(), mu_err=se(mu_blocks),
                 I=I_blocks.mean(), I_err=se(I_blocks),
-                N2_over_P=np.mean((pyy - pzz) / P_series), sigma_yy=np.mean(pyy))
+                N2_over_P=np.mean((pyy - pzz) / P_series), sigma_yy=np.mean(pyy),
+                bin_rate_min=shear_rates.min() / rate, bin_rate_max=shear_rates.max() / rate)
 
 
 def granulo_command(phi, lammps):
     rate, P = lammps["gamma_dot"], lammps["P"]
-    steps = int(args.strain / rate / dt)
-    out = os.path.join(work, "granulo-%g" % phi)
+    steps = int((args.granulo_strain or args.strain) / rate / dt)
+    out = os.path.join(work, "granulo-%s-%g" % (args.pairs, phi))
     cmd = [os.path.join(args.build, "bin", "granulo"), "dem", os.path.join(root, "prm", "dem-simple-shear.prm"),
            "--set", "Simple shear/Control=shear-rate", "--set", "Simple shear/Shear rate=%r" % rate,
            "--set", "Loading/Confining pressure=%r" % P,
            "--set", "Integration/Number of steps=%d" % steps, "--set", "Integration/Threads=1",
-           "--set", "Output/Averaging start=%g" % args.average_from,
+           "--set", "Output/Averaging start=%g" % (args.granulo_average_from or args.average_from),
            "--set", "Output/Sample interval=%d" % max(100, steps // 2000),
            "--set", "Output/Time series interval=%d" % max(100, steps // 2000),
            "--set", "Output/Snapshot interval=0", "--set", "Checkpoint/Interval=0",
@@ -165,7 +176,9 @@ def granulo_command(phi, lammps):
 
 def granulo_result(phi, out, lammps):
     s = json.load(open(os.path.join(out, "summary.json")))["steady"]
-    return dict(code="granulo", phi_set=phi, phi=s["phi"]["mean"], phi_err=s["phi"]["error"],
+    bins = list(csv.DictReader(open(os.path.join(out, "profile.csv"))))
+    rates = [float(b["gamma_dot"]) / lammps["gamma_dot"] for b in bins]
+    return dict(code="granulo", phi_set=phi, bin_rate_min=min(rates), bin_rate_max=max(rates), phi=s["phi"]["mean"], phi_err=s["phi"]["error"],
                 gamma_dot=lammps["gamma_dot"], P=s["P"]["mean"], P_err=s["P"]["error"],
                 mu=s["mu"]["mean"], mu_err=s["mu"]["error"], I=s["I"]["mean"], I_err=s["I"]["error"],
                 N2_over_P=s["N_2"]["mean"] / s["P"]["mean"] if "N_2" in s else float("nan"),
@@ -203,16 +216,16 @@ for l, g, lt, gt in zip(lammps, granulo, ltimes, gtimes):
     l["wall_s"], g["wall_s"] = lt, gt
     rows += [l, g]
 fields = ["code", "phi_set", "phi", "phi_err", "gamma_dot", "P", "P_err", "mu", "mu_err", "I", "I_err",
-          "N2_over_P", "sigma_yy", "wall_s"]
-with open(os.path.join(here, "results.csv"), "w", newline="") as f:
+          "N2_over_P", "sigma_yy", "bin_rate_min", "bin_rate_max", "wall_s"]
+with open(os.path.join(here, "results-%s.csv" % args.pairs), "w", newline="") as f:
     w = csv.DictWriter(f, fieldnames=fields, lineterminator="\n")
     w.writeheader()
     for r in rows:
         w.writerow({k: ("%.6g" % r[k] if isinstance(r[k], float) else r[k]) for k in fields})
-print("| phi (LAMMPS) | gamma_dot [1/s] | code | P [Pa] | phi | I | mu | wall [s] |")
-print("|---|---|---|---|---|---|---|---|")
+print("| phi (LAMMPS) | gamma_dot [1/s] | code | P [Pa] | phi | I | mu | bins' gamma_dot / imposed | wall [s] |")
+print("|---|---|---|---|---|---|---|---|---|")
 for r in rows:
-    print("| %.3f | %.1f | %s | %.0f +- %.0f | %.4f +- %.4f | %.4f +- %.4f | %.4f +- %.4f | %.0f |" % (
+    print("| %.3f | %.1f | %s | %.0f +- %.0f | %.4f +- %.4f | %.4f +- %.4f | %.4f +- %.4f | %.2f-%.2f | %.0f |" % (
         r["phi_set"], r["gamma_dot"], r["code"], r["P"], r["P_err"], r["phi"], r["phi_err"],
-        r["I"], r["I_err"], r["mu"], r["mu_err"], r["wall_s"]))
+        r["I"], r["I_err"], r["mu"], r["mu_err"], r["bin_rate_min"], r["bin_rate_max"], r["wall_s"]))
 print("total wall time %.0f s; runs in %s" % (time.time() - t0, work))
