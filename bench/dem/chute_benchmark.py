@@ -9,7 +9,7 @@ of particle-steps per second (time loop only for both codes: LAMMPS "Loop
 time", granulo summary.json loop_time_s) and the granulo/LAMMPS ratio per core.
 
 usage: bench/dem/chute_benchmark.py [--build build-dem] [--steps 2000]
-                                    [--scene /work/shared/bench/lammps-chute]
+                                    [--scene bench/dem/lammps-chute]
 """
 import argparse
 import json
@@ -27,7 +27,7 @@ ap = argparse.ArgumentParser()
 ap.add_argument("--build", default=os.path.join(root, "build-dem"))
 ap.add_argument("--steps", type=int, default=2000)
 ap.add_argument("--thesis-steps", type=int, default=20000)
-ap.add_argument("--scene", default="/work/shared/bench/lammps-chute")
+ap.add_argument("--scene", default=os.path.join(here, "lammps-chute"))
 ap.add_argument("--repeat", type=int, default=1, help="best of N runs")
 args = ap.parse_args()
 
@@ -96,8 +96,8 @@ def thesis(threads):
     return granulo_run(prm, threads, 2 * args.thesis_steps, common + ["--set", "Checkpoint/Restart=true"])
 
 
-t1 = thesis(1)
-t2 = thesis(2)
+t1 = thesis(1) if args.thesis_steps > 0 else None  # --thesis-steps 0: chute only
+t2 = thesis(2) if args.thesis_steps > 0 else None
 
 print("| scene | code | cores | particle-steps/s | per core | granulo / LAMMPS per core |")
 print("|---|---|---|---|---|---|")
@@ -105,8 +105,9 @@ print("| chute (32,000) | LAMMPS | 1 | %.3g | %.3g | |" % (l1[0], l1[0]))
 print("| chute (32,000) | LAMMPS | 2 | %.3g | %.3g | |" % (l2[0], l2[0] / 2))
 print("| chute (32,000) | granulo | 1 | %.3g | %.3g | %.2f |" % (g1[0], g1[0], g1[0] / l1[0]))
 print("| chute (32,000) | granulo | 2 | %.3g | %.3g | %.2f |" % (g2[0], g2[0] / 2, g2[0] / l2[0]))
-print("| thesis (25,000 + walls) | granulo | 1 | %.3g | %.3g | |" % (t1[0], t1[0]))
-print("| thesis (25,000 + walls) | granulo | 2 | %.3g | %.3g | |" % (t2[0], t2[0] / 2))
+if t1:
+    print("| thesis (25,000 + walls) | granulo | 1 | %.3g | %.3g | |" % (t1[0], t1[0]))
+    print("| thesis (25,000 + walls) | granulo | 2 | %.3g | %.3g | |" % (t2[0], t2[0] / 2))
 print()
 print("Same physics check after %d steps: kinetic energy LAMMPS %s, granulo %s; "
       "rotational LAMMPS %s, granulo %s" % (args.steps, l1[1][0] if l1[1] else "?", g1[1][0],
