@@ -12,6 +12,8 @@ fail() { echo "FAIL $*"; exit 1; }
 /usr/bin/python3 "$src/tools/dem_sweep.py" "$src/prm/dem-simple-shear.prm" --granulo "$granulo" \
   --vary "Simple shear/Inertial number=0.1,0.3" --vary "Integration/Number of steps=600,400" \
   --set "Particles/Number of particles=200" --set "Output/Progress interval=0" \
+  --set "Integration/Preparation strain=0" \
+  --set "Simple shear/Box length x=8" --set "Simple shear/Box length z=8" \
   --set "Output/Snapshot interval=0" --set "Checkpoint/Interval=0" --output sweep --jobs 2 \
   > log.txt 2>&1 || fail "sweep: $(cat log.txt)"
 [ "$(wc -l < sweep/sweep.csv)" -eq 3 ] || fail "expected 2 rows: $(cat sweep/sweep.csv)"
