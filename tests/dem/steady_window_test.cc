@@ -3,12 +3,14 @@
 // homogeneous shear.
 
 #include <granulo/dem/profiles.h>
+#include <granulo/dem/scene.h>
 
 #include "run_helpers.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <omp.h>
 
 using namespace granulo::dem;
 
@@ -147,4 +149,44 @@ TEST(dem_steady_window, LeesEdwardsRunReachesHomogeneousShear)
   EXPECT_EQ(s["preparation_steps"], 20000);
   EXPECT_TRUE(s["window"]["steady"].get<bool>());
   EXPECT_NEAR(double(s["steady"]["P"]["mean"]), 1e4, 200);
+}
+
+// What a wall reports, on a hand-made state: a grain (d = 2 mm, frictionless)
+// resting 0.1 mm into a wall sphere (d = 2 mm) of a plate moving at
+// 0.3 m/s, the grain at 0.1 m/s. The contact force is k_n delta =
+// 1e5 N/m * 1e-4 m = 10 N (no normal approach, no friction), so the wall's
+// normal stress is 10 N / 1e-4 m^2 = 1e5 Pa, its surface one sphere radius
+// above its centres (y = 1 mm), one grain touches it, and the slip is
+// 0.3 - 0.1 = 0.2 m/s.
+TEST(dem_steady_window, WallStressAndSlipOfAHandMadeContact)
+{
+  Scene s;
+  s.type                  = SceneType::plane_shear_gravity;
+  s.geometry              = {false, 1, 0, 0, 0};
+  s.bin_span              = 1e-4;
+  auto &sim               = s.sim;
+  sim.box.periodic        = {{false, false, false}};
+  sim.box.lo              = {-0.01, -0.01, -0.01};
+  sim.box.length          = {0.02, 0.02, 0.02};
+  sim.contact.model       = ContactModel::thesis;
+  sim.contact.normal_stiffness     = 1e5;
+  sim.contact.tangential_stiffness = 2.0 / 7.0 * 1e5;
+  sim.contact.friction    = 0;
+  sim.contact.restitution = 0.7;
+  sim.walls.resize(1);
+  sim.walls[0].velocity = {0.3, 0, 0};
+  s.bottom_wall         = 0;
+  sim.particles.add({0, 0, 0}, 0.002, 2500, 2, 0, {0.3, 0, 0});
+  sim.particles.add({0, 0.0019, 0}, 0.002, 2500, 1, free_particle, {0.1, 0, 0});
+  omp_set_num_threads(1);
+  sim.initialize(0.0002);
+  const auto w = sample_walls(s);
+  ASSERT_EQ(w.size(), 1u);
+  EXPECT_NEAR(w[0].normal_force, 10, 1e-9);
+  EXPECT_NEAR(w[0].flow_force, 0, 1e-12);
+  EXPECT_NEAR(w[0].surface, 0.001, 1e-15);
+  EXPECT_NEAR(w[0].area, 1e-4, 1e-18);
+  EXPECT_EQ(w[0].grains, 1);
+  EXPECT_NEAR(w[0].grain_momentum / w[0].grain_mass, 0.1, 1e-15);
+  EXPECT_NEAR((w[0].wall_momentum - w[0].grain_momentum) / w[0].grain_mass, 0.2, 1e-15);
 }
