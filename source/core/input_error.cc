@@ -1,5 +1,7 @@
 #include <granulo/core/input_error.h>
+#include <granulo/core/parameter_io.h>
 
+#include <iostream>
 #include <sstream>
 
 namespace granulo::core
@@ -90,5 +92,20 @@ namespace granulo::core
              std::to_string(text.size()) + " characters shortened]... " +
              text.substr(text.size() - 60);
     return text;
+  }
+
+  void warn(const std::string &filename, const std::string &entry, const std::string &message)
+  {
+    std::cerr << "granulo: warning: " << short_message(filename + ": " + entry + ": " + message)
+              << std::endl;
+  }
+
+  void require(bool               condition,
+               const std::string &filename,
+               const std::string &entry,
+               const std::string &message)
+  {
+    if (!condition)
+      throw InputError(filename + ": " + entry + ": " + message);
   }
 } // namespace granulo::core

@@ -1,9 +1,14 @@
 #include <deal.II/base/exceptions.h>
 #include <deal.II/base/parameter_handler.h>
 
+#include <granulo/core/command.h>
 #include <granulo/core/input_error.h>
 #include <granulo/core/parameter_io.h>
 
+#include <nlohmann/json.hpp>
+
+#include <cctype>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <sstream>
@@ -34,21 +39,53 @@ namespace granulo::core
         parts.push_back(part);
       return parts;
     }
+  } // namespace
 
-    /// Does the text set anything (a `set` or `include` line)? Comments,
-    /// blank lines and bare subsection/end lines set nothing.
-    bool sets_anything(const std::string &text)
+  namespace
+  {
+    /// deal.II stores names mangled (every character other than a letter
+    /// or digit as '_' and two hex digits); undo it when it was done.
+    std::string demangle(const std::string &s)
     {
-      std::istringstream in(text);
-      std::string        line;
-      while (std::getline(in, line))
+      std::string out;
+      for (std::size_t i = 0; i < s.size(); ++i)
+        if (s[i] == '_' && i + 2 < s.size() &&
+            std::isxdigit(static_cast<unsigned char>(s[i + 1])) &&
+            std::isxdigit(static_cast<unsigned char>(s[i + 2])))
+          {
+            out += static_cast<char>(std::stoi(s.substr(i + 1, 2), nullptr, 16));
+            i += 2;
+          }
+        else
+          out += s[i];
+      return out;
+    }
+
+    /// Resolve, in @p prm, every relative path of an input-file entry
+    /// (Patterns::FileName of type input) against @p folder.
+    void resolve_input_files(dealii::ParameterHandler &prm, const nlohmann::json &tree,
+                             const std::filesystem::path &folder)
+    {
+      for (const auto &[key, node] : tree.items())
         {
-          std::istringstream words(line.substr(0, line.find('#')));
-          std::string        first;
-          if (words >> first && (first == "set" || first == "include"))
-            return true;
+          if (!node.is_object())
+            continue;
+          const std::string name = demangle(key);
+          if (node.contains("value") && node.contains("pattern_description"))
+            {
+              const std::string pattern = node["pattern_description"].get<std::string>();
+              const std::string value   = node["value"].get<std::string>();
+              if (pattern.rfind("[FileName", 0) == 0 && pattern.find("input") != std::string::npos &&
+                  !value.empty() && std::filesystem::path(value).is_relative())
+                prm.set(name, (folder / value).lexically_normal().string());
+            }
+          else
+            {
+              prm.enter_subsection(name);
+              resolve_input_files(prm, node, folder);
+              prm.leave_subsection();
+            }
         }
-      return false;
     }
   } // namespace
 
@@ -57,10 +94,7 @@ namespace granulo::core
                             const std::string        &filename,
                             const bool                allow_all_defaults)
   {
-    if (!allow_all_defaults && !sets_anything(text))
-      throw InputError(filename + ": " + (text.empty() ? "empty parameter file" :
-                                                         "the parameter file sets no entry") +
-                       "; to run with every default on purpose, pass --all-defaults");
+    require_some_entry(text, filename, allow_all_defaults);
     std::istringstream in(text);
     try
       {
@@ -86,6 +120,20 @@ namespace granulo::core
       throw InputError(filename + ": cannot read parameter file");
     // Command-line overrides count as asking for the rest by default.
     parse_parameter_text(prm, text.str(), filename, allow_all_defaults || !overrides.empty());
+    try
+      {
+        // A relative input file in a parameter file is relative to the
+        // folder of that file (one given with --set, to the working folder).
+        std::ostringstream tree;
+        prm.print_parameters(tree, dealii::ParameterHandler::OutputStyle::JSON);
+        const auto folder = std::filesystem::path(filename).parent_path();
+        resolve_input_files(prm, nlohmann::json::parse(tree.str()),
+                            folder.empty() ? std::filesystem::path(".") : folder);
+      }
+    catch (const dealii::ExceptionBase &e)
+      {
+        throw InputError(filename + ": " + describe(e));
+      }
     for (const auto &o : overrides)
       apply_override(prm, o);
   }
@@ -121,18 +169,4 @@ namespace granulo::core
       prm.leave_subsection();
   }
 
-  void require(bool               condition,
-               const std::string &filename,
-               const std::string &entry,
-               const std::string &message)
-  {
-    if (!condition)
-      throw InputError(filename + ": " + entry + ": " + message);
-  }
-
-  void warn(const std::string &filename, const std::string &entry, const std::string &message)
-  {
-    std::cerr << "granulo: warning: " << short_message(filename + ": " + entry + ": " + message)
-              << std::endl;
-  }
 } // namespace granulo::core

@@ -1,6 +1,7 @@
 // Scene construction: packings, rough walls of frozen spheres, controls.
 
 #include <granulo/core/input_error.h>
+#include <granulo/core/parameter_io.h>
 #include <granulo/dem/lammps_io.h>
 #include <granulo/dem/scene.h>
 
@@ -74,7 +75,8 @@ namespace granulo::dem
 
     /// Random sequential insertion without overlap (against the spheres
     /// already in @p p too, walls included), largest spheres first.
-    /// @p inside draws a candidate centre for a sphere of radius r.
+    /// @p draw(r, q) draws a candidate centre for sphere q (in insertion
+    /// order) of radius r.
     template <class Draw>
     void insert_randomly(Particles &p, const Box &box, std::vector<double> diameters,
                          double density, Draw &&draw,
@@ -101,13 +103,14 @@ namespace granulo::dem
       for (std::uint32_t i = 0; i < p.size(); ++i)
         insert_in_cells(i);
 
-      for (double d : diameters)
+      for (std::size_t q = 0; q < diameters.size(); ++q)
         {
+          const double d = diameters[q];
           const double r = 0.5 * d;
           bool         placed = false;
           for (int attempt = 0; attempt < 200000 && !placed; ++attempt)
             {
-              const Vec3 x = draw(r);
+              const Vec3 x = draw(r, q);
               bool       ok = true;
               int        c[3] = {cell_coord(0, x.x), cell_coord(1, x.y), cell_coord(2, x.z)};
               for (int dz = -1; dz <= 1 && ok; ++dz)
@@ -248,6 +251,8 @@ namespace granulo::dem
 
     if (prm.sizes != SizeDistribution::mono && prm.large_diameter < prm.small_diameter)
       fail(prm, "Particles/Large diameter", "must not be smaller than Small diameter");
+    if (prm.sizes != SizeDistribution::mono && prm.large_diameter > prm.small_diameter)
+      s.large_radius = 0.25 * (prm.small_diameter + prm.large_diameter);
 
     switch (prm.scene)
       {
@@ -262,27 +267,46 @@ namespace granulo::dem
             box.length.z    = prm.box_z_diameters * s.mean_diameter;
             box.length.y    = solid_volume(d) / (prm.initial_solid_fraction * box.length.x * box.length.z);
             {
-              // The servo compacts the box; sheared, it stays looser than
-              // random close packing. The Lees-Edwards neighbour grid needs
-              // three cells (largest diameter + skin) along y.
+              // The Lees-Edwards neighbour grid needs three cells (largest
+              // diameter + skin) along y: an error if the initial box is
+              // already lower, a warning if it will be once the servo has
+              // compacted it (sheared, it stays looser than random close
+              // packing, 0.64).
               const double phi_rcp  = 0.64;
               const double h_packed = solid_volume(d) / (phi_rcp * box.length.x * box.length.z);
               const double stencil  = 3 * (d_large + skin);
-              if (h_packed < stencil)
+              const std::string what =
+                std::to_string(prm.n_particles) + " spheres fill the " + fmt(box.length.x) + " x " +
+                fmt(box.length.z) + " m box only ";
+              const std::string need = "; the Lees-Edwards neighbour stencil needs " + fmt(stencil) +
+                                       " m (3 x (largest diameter + skin)): use more spheres or "
+                                       "shorter Simple shear/Box length x, z";
+              if (box.length.y < stencil)
                 fail(prm, "Particles/Number of particles",
-                     std::to_string(prm.n_particles) + " spheres fill the " + fmt(box.length.x) + " x " +
-                       fmt(box.length.z) + " m box only " + fmt(h_packed) +
-                       " m high at solid fraction 0.64; the Lees-Edwards neighbour stencil needs " +
-                       fmt(stencil) + " m (3 x (largest diameter + skin)): use more spheres or "
-                       "shorter Simple shear/Box length x, z");
+                     what + fmt(box.length.y) + " m high at the initial solid fraction" + need);
+              if (h_packed < stencil)
+                core::warn(prm.prm_file, "Particles/Number of particles",
+                           what + fmt(h_packed) + " m high at solid fraction 0.64" + need +
+                             " (a long run stops with 'Lees-Edwards box too small')");
             }
             const double rate = prm.impose_inertial_number ?
                                   prm.inertial_number * std::sqrt(prm.pressure / prm.density) / s.mean_diameter :
                                   prm.shear_rate;
             box.shear_rate = rate;
+            // Stratified along the gradient: sphere q (largest first) lies
+            // in layer q mod n_layers, layers about one large diameter
+            // thick in the compacted box, so every layer starts with its
+            // share of each size. A random composition along y would persist
+            // (mixing across the box takes thousands of strain units) and
+            // make the shear rate differ between layers.
+            const double compact_height = box.length.y * prm.initial_solid_fraction / 0.6;
+            const auto   n_layers = static_cast<std::size_t>(
+              std::max(1.0, std::floor(compact_height / d_large)));
             insert_randomly(sim.particles, box, d, prm.density,
-                            [&](double) {
-                              return Vec3{box.length.x * uniform(rng), box.length.y * uniform(rng),
+                            [&](double, std::size_t q) {
+                              const double layer = static_cast<double>(q % n_layers);
+                              return Vec3{box.length.x * uniform(rng),
+                                          box.length.y * (layer + uniform(rng)) / n_layers,
                                           box.length.z * uniform(rng)};
                             },
                             prm);
@@ -295,7 +319,7 @@ namespace granulo::dem
             sim.servo.control.gain_rate =
               prm.servo_gain * s.mean_diameter / (prm.contact.normal_stiffness * prm.time_step);
             sim.servo.control.max_rate = prm.servo_max_rate * rate;
-            s.geometry = {false, 1, 0, 0, 0};
+            s.geometry = {false, 1, 0, 0, 0, rate};
             s.bin_span = box.length.x * box.length.z;
             break;
           }
@@ -324,7 +348,7 @@ namespace granulo::dem
             // (I = 1 over one diameter): bound the compaction speed by it.
             top.max_speed = std::sqrt(prm.pressure / prm.density);
             insert_randomly(sim.particles, box, d, prm.density,
-                            [&](double r) {
+                            [&](double r, std::size_t) {
                               return Vec3{box.length.x * uniform(rng),
                                           0.5 * dw + r + (fill + 0.5 * dw - 2 * r) * uniform(rng),
                                           box.length.z * uniform(rng)};
@@ -377,7 +401,7 @@ namespace granulo::dem
             box.length.x = box.length.y = 2 * R_start + 2 * dw;
             box.lo.x = box.lo.y = -R_start - dw;
             insert_randomly(sim.particles, box, d, prm.density,
-                            [&](double r) {
+                            [&](double r, std::size_t) {
                               const double a = prm.inner_radius + 0.5 * dw + r, b = R_start - 0.5 * dw - r;
                               const double rr = std::sqrt(a * a + (b * b - a * a) * uniform(rng));
                               const double t  = 2 * M_PI * uniform(rng);

@@ -10,9 +10,9 @@
 # only these few files and not the solver.
 set(_src ${PROJECT_SOURCE_DIR}/source)
 set(_lammps_sources ${_src}/dem/lammps_io.cc ${_src}/dem/particles.cc ${_src}/core/input_error.cc)
-set(_parameter_sources ${_src}/core/input_error.cc ${_src}/core/parameter_io.cc
-    ${_src}/core/output_directory.cc ${_src}/fem/problem_parameters.cc ${_src}/fem/rheology.cc
-    ${_src}/dem/parameters.cc)
+set(_parameter_sources ${_src}/core/input_error.cc ${_src}/core/command.cc
+    ${_src}/core/parameter_handler.cc ${_src}/core/parameter_io.cc ${_src}/core/output_directory.cc
+    ${_src}/fem/problem_parameters.cc ${_src}/fem/rheology.cc ${_src}/dem/parameters.cc)
 set(_sources_lammps_data ${_lammps_sources})
 set(_sources_lammps_dump ${_lammps_sources})
 set(_sources_parameter_file ${_parameter_sources})
@@ -27,7 +27,7 @@ foreach(name IN LISTS _fuzzers)
     add_executable(fuzz_${name} ${name}_fuzzer.cc replay_main.cc ${_sources_${name}})
   endif()
   granulo_setup_target(fuzz_${name})
-  target_link_libraries(fuzz_${name} OpenMP::OpenMP_CXX)
+  target_link_libraries(fuzz_${name} OpenMP::OpenMP_CXX nlohmann_json::nlohmann_json)
   set(_inputs ${CMAKE_CURRENT_SOURCE_DIR}/${name})
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/regressions/${name})
     list(APPEND _inputs ${CMAKE_CURRENT_SOURCE_DIR}/regressions/${name})

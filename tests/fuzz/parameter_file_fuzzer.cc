@@ -5,13 +5,16 @@
 
 #include <deal.II/base/parameter_handler.h>
 
+#include <granulo/core/command.h>
 #include <granulo/core/input_error.h>
+#include <granulo/core/parameter_handler.h>
 #include <granulo/core/parameter_io.h>
 #include <granulo/dem/parameters.h>
 #include <granulo/fem/problem_parameters.h>
 
 #include <cstddef>
 #include <cstdint>
+#include <sstream>
 #include <string>
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t *data, std::size_t size)
@@ -20,18 +23,23 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t *data, std::size_t size
     return 0;
   const bool        dem = data[0] & 1;
   const std::string text(reinterpret_cast<const char *>(data) + 1, size - 1);
-  dealii::ParameterHandler prm;
   try
     {
       if (dem)
-        granulo::dem::declare_parameters(prm);
-      else
-        granulo::fem::ProblemParameters::declare_parameters(prm);
-      granulo::core::parse_parameter_text(prm, text, "fuzz.prm", data[0] & 2);
-      if (dem)
-        granulo::dem::parse_parameters(prm, "fuzz.prm");
+        {
+          // The DEM reads its parameters with granulo's own reader.
+          granulo::core::ParameterHandler prm;
+          granulo::dem::declare_parameters(prm);
+          granulo::core::require_some_entry(text, "fuzz.prm", data[0] & 2);
+          std::istringstream in(text);
+          prm.parse_input(in, "fuzz.prm", ".");
+          granulo::dem::parse_parameters(prm, "fuzz.prm");
+        }
       else
         {
+          dealii::ParameterHandler prm;
+          granulo::fem::ProblemParameters::declare_parameters(prm);
+          granulo::core::parse_parameter_text(prm, text, "fuzz.prm", data[0] & 2);
           granulo::fem::ProblemParameters p;
           p.parse_parameters(prm, "fuzz.prm");
         }

@@ -7,6 +7,7 @@
 #include <deal.II/base/parameter_handler.h>
 
 #include <granulo/core/input_error.h>
+#include <granulo/core/parameter_handler.h>
 #include <granulo/core/parameter_io.h>
 #include <granulo/dem/parameters.h>
 #include <granulo/fem/problem_parameters.h>
@@ -22,19 +23,22 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t *data, std::size_t size
     return 0;
   const bool               dem = data[0] & 1;
   std::istringstream       lines(std::string(reinterpret_cast<const char *>(data) + 1, size - 1));
-  dealii::ParameterHandler prm;
   try
     {
       if (dem)
-        granulo::dem::declare_parameters(prm);
-      else
-        granulo::fem::ProblemParameters::declare_parameters(prm);
-      for (std::string line; std::getline(lines, line);)
-        granulo::core::apply_override(prm, line);
-      if (dem)
-        granulo::dem::parse_parameters(prm, "fuzz.prm");
+        {
+          granulo::core::ParameterHandler prm;
+          granulo::dem::declare_parameters(prm);
+          for (std::string line; std::getline(lines, line);)
+            prm.apply_override(line);
+          granulo::dem::parse_parameters(prm, "fuzz.prm");
+        }
       else
         {
+          dealii::ParameterHandler prm;
+          granulo::fem::ProblemParameters::declare_parameters(prm);
+          for (std::string line; std::getline(lines, line);)
+            granulo::core::apply_override(prm, line);
           granulo::fem::ProblemParameters p;
           p.parse_parameters(prm, "fuzz.prm");
         }
