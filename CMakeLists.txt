@@ -65,9 +65,10 @@ if(GRANULO_ORDER_STARTUP_LIBRARIES AND UNIX AND NOT APPLE)
   message(STATUS "granulo: ${_n} shared libraries listed first for start-up")
 endif()
 
-# Library dependency order: core <- fem, core <- dem, app uses all.
+# Library dependency order: core <- fem <- fit, core <- dem, app uses all.
 add_subdirectory(source/core)
 add_subdirectory(source/fem)
+add_subdirectory(source/fit)
 if(EXISTS ${PROJECT_SOURCE_DIR}/source/dem/CMakeLists.txt)
   add_subdirectory(source/dem)
 endif()

@@ -12,7 +12,7 @@ endfunction()
 
 set(GRANULO_EXECUTABLE $<TARGET_FILE:granulo>)
 
-foreach(dir core fem dem cli)
+foreach(dir core fem fit dem cli)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()

@@ -1,6 +1,6 @@
 add_executable(granulo main.cc)
 granulo_setup_target(granulo)
-target_link_libraries(granulo granulo_fem granulo_core)
+target_link_libraries(granulo granulo_fit granulo_fem granulo_core)
 if(TARGET granulo_dem)
   target_link_libraries(granulo granulo_dem)
   target_compile_definitions(granulo PRIVATE GRANULO_HAVE_DEM)

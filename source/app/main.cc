@@ -7,6 +7,7 @@
 #include <granulo/core/input_error.h>
 #include <granulo/core/parameter_io.h>
 #include <granulo/fem/commands.h>
+#include <granulo/fit/commands.h>
 #ifdef GRANULO_HAVE_DEM
 #  include <granulo/dem/command.h>
 #endif
@@ -21,6 +22,8 @@ namespace
   {
     std::vector<granulo::core::Command> commands;
     commands.push_back(granulo::fem::make_solve_command());
+    commands.push_back(granulo::fit::make_fit_command());
+    commands.push_back(granulo::fit::make_compare_command());
 #ifdef GRANULO_HAVE_DEM
     commands.push_back(granulo::dem::make_dem_command());
 #endif

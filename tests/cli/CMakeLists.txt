@@ -11,3 +11,14 @@ add_test(NAME cli.example_plane_shear_gravity
                  --set Output/Directory=${CMAKE_CURRENT_BINARY_DIR}/plane-shear)
 add_test(NAME cli.output_safety
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/output_safety.sh $<TARGET_FILE:granulo> ${PROJECT_SOURCE_DIR})
+add_test(NAME cli.fit_bad_input
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/fit_bad_input.sh $<TARGET_FILE:granulo> ${PROJECT_SOURCE_DIR})
+add_test(NAME cli.example_fit_couette_xi
+         COMMAND $<TARGET_FILE:granulo> fit ${PROJECT_SOURCE_DIR}/prm/fit-couette-xi.prm
+                 --set Output/Directory=${CMAKE_CURRENT_BINARY_DIR}/fit-couette-xi)
+add_test(NAME cli.example_fit_mu_of_I
+         COMMAND $<TARGET_FILE:granulo> fit ${PROJECT_SOURCE_DIR}/prm/fit-mu-of-I.prm
+                 --set Output/Directory=${CMAKE_CURRENT_BINARY_DIR}/fit-mu-of-I)
+add_test(NAME cli.example_compare_couette
+         COMMAND $<TARGET_FILE:granulo> compare ${PROJECT_SOURCE_DIR}/prm/compare-couette.prm
+                 --set Output/Directory=${CMAKE_CURRENT_BINARY_DIR}/compare-couette)

@@ -1,0 +1,97 @@
+#ifndef GRANULO_FIT_FITS_H
+#define GRANULO_FIT_FITS_H
+
+#include <granulo/fem/problem_parameters.h>
+#include <granulo/fit/data_table.h>
+#include <granulo/fit/fit_report.h>
+
+#include <string>
+#include <vector>
+
+namespace dealii
+{
+  class ParameterHandler;
+}
+
+namespace granulo::fit
+{
+  /// Subsection "Fit" of `granulo fit`.
+  struct FitParameters
+  {
+    enum class Type
+    {
+      profile,
+      local_rheology,
+      dem_fields,
+      shear_band
+    };
+    enum class Misfit
+    {
+      automatic,
+      log_velocity,
+      velocity
+    };
+    Type                     type = Type::profile;
+    std::string              data_file; ///< resolved against the prm folder
+    std::vector<std::string> parameters; ///< empty: the type's default
+    Misfit                   misfit               = Misfit::automatic;
+    double                   velocity_floor       = 1e-8;
+    double                   minimum_displacement = 1.;
+    unsigned int             max_forward_solves   = 100;
+    double                   signal_to_noise      = 2.;
+    double                   relative_fluidity_error = 1e-3;
+    double                   agreement_tolerance  = 0.25;
+    bool                     plot                 = true;
+    std::string              prm_file;
+
+    static void declare_parameters(dealii::ParameterHandler &prm);
+    void parse_parameters(dealii::ParameterHandler &prm, const std::string &filename);
+    /// "FILE: Fit/Parameters" for messages.
+    std::string parameters_entry() const { return prm_file + ": Fit/Parameters"; }
+  };
+
+  /// A measured velocity profile v(x) read from a data file by header names
+  /// (r / v_theta / v_theta_err, or y / v_x / v_x_err), checked: positions
+  /// strictly increasing inside the cell, one sign of velocity (beyond the
+  /// floor). Points below the floor or, when the file has a `displacement`
+  /// column, whose grains moved less than the minimum displacement, are kept
+  /// but marked unused.
+  struct VelocityData
+  {
+    std::string         position_name, velocity_name;
+    std::vector<double> x, v, err; ///< err = 0 without an error column
+    std::vector<bool>   used;
+    bool                has_errors = false;
+    double              v_max = 0, sign = 1;
+    unsigned int        n_below_floor = 0, n_small_displacement = 0;
+    std::string         file;
+    std::vector<std::string> where; ///< FILE:LINE of each point
+  };
+
+  VelocityData read_velocity_profile(const FitParameters           &fit,
+                                     const fem::ProblemParameters  &scene);
+
+  /// Exponential shear band v = v_0 exp(-(x - x_0)/lambda) fitted in ln v.
+  struct ShearBandResult
+  {
+    LeastSquaresResult ls;
+    double             lambda, ci95_low, ci95_high;
+    /// The fit holds (every point from the first within the agreement
+    /// tolerance, in ratio, or within two standard errors) on [x_first, x_holds].
+    double             x_first, x_holds;
+    unsigned int       n_used;
+  };
+  ShearBandResult fit_exponential_band(const std::vector<double> &x,
+                                       const std::vector<double> &v,
+                                       const std::vector<double> &err,
+                                       const std::vector<bool>   &used,
+                                       double v0, double x0, double lambda_start,
+                                       double tolerance, const std::string &context);
+
+  FitOutcome fit_profile(const fem::ProblemParameters &scene, const FitParameters &fit);
+  FitOutcome fit_local_rheology(const fem::ProblemParameters &scene, const FitParameters &fit);
+  FitOutcome fit_dem_fields(const fem::ProblemParameters &scene, const FitParameters &fit);
+  FitOutcome fit_shear_band(const fem::ProblemParameters &scene, const FitParameters &fit);
+} // namespace granulo::fit
+
+#endif

@@ -1,0 +1,81 @@
+#ifndef GRANULO_FIT_LEAST_SQUARES_H
+#define GRANULO_FIT_LEAST_SQUARES_H
+
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace granulo::fit
+{
+  /// A weighted non-linear least-squares problem: minimise sum_i r_i(p)^2.
+  /// Parameters marked log_scale are fitted in ln p (they must stay
+  /// positive, and a multiplicative range such as A in [0.05, 5] is then a
+  /// short distance from any start).
+  struct LeastSquaresProblem
+  {
+    std::vector<std::string> names;
+    std::vector<double>      start;     ///< natural values
+    std::vector<bool>        log_scale; ///< fit in ln p
+    /// Bounds of the natural values (the fit variable is clipped to them).
+    std::vector<double>      lower, upper;
+    unsigned int             n_residuals = 0;
+    /// Weighted residuals at natural parameter values @p p; returns false
+    /// if the model cannot be evaluated there (for instance a forward solve
+    /// that fails): the optimiser then treats the point as a bad step.
+    std::function<bool(const std::vector<double> &p, std::vector<double> &r)>
+                 residuals;
+    /// Budget of residual evaluations (Jacobian columns included).
+    unsigned int max_evaluations = 200;
+    /// Forward-difference step in the fit variable (ln p or p).
+    double       difference_step = 1e-6;
+  };
+
+  /// One fitted parameter with its 95 % confidence interval.
+  struct FittedParameter
+  {
+    std::string name;
+    double      value;
+    double      ci95_low, ci95_high;
+    /// Standard error of the fit variable (of ln p for log-scale ones).
+    double      standard_error;
+    bool        log_scale;
+  };
+
+  struct LeastSquaresResult
+  {
+    bool                         converged = false;
+    std::string                  status;
+    std::vector<FittedParameter> parameters;
+    std::vector<double>          values;    ///< natural values
+    std::vector<double>          residuals; ///< at the optimum
+    /// Covariance of the fit variables (ln p or p), row-major n x n.
+    std::vector<double>          covariance;
+    double                       misfit = 0;       ///< sum of squared residuals
+    double                       reduced_chi2 = 0; ///< misfit / (n - p)
+    unsigned int                 degrees_of_freedom = 0;
+    double                       t_quantile = 0;   ///< Student t, 0.975, n - p
+    unsigned int                 evaluations = 0;
+  };
+
+  /// Levenberg-Marquardt (Eigen's MINPACK port,
+  /// unsupported/Eigen/LevenbergMarquardt) with a forward-difference
+  /// Jacobian; then the covariance of the fit variables,
+  /// C = s^2 (J^T J)^-1 with s^2 = misfit / (n - p) (the residual variance,
+  /// so the intervals hold whether or not the data errors are to scale),
+  /// from a fresh Jacobian at the optimum, and 95 % intervals
+  /// value +- t_{0.975, n-p} sqrt(C_ii) (Boost.Math Student t), mapped
+  /// through exp for log-scale parameters. Throws core::InputError if
+  /// n_residuals <= number of parameters.
+  LeastSquaresResult solve_least_squares(const LeastSquaresProblem &problem,
+                                         const std::string         &context);
+
+  /// 95 % interval of a derived quantity q whose ln (if @p log_q) or value
+  /// has gradient @p gradient with respect to the fit variables: the delta
+  /// method with the result's covariance and t quantile.
+  std::pair<double, double> derived_interval(const LeastSquaresResult &result,
+                                             double                    value,
+                                             const std::vector<double> &gradient,
+                                             bool                      log_q);
+} // namespace granulo::fit
+
+#endif

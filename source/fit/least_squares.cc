@@ -1,0 +1,243 @@
+#include <granulo/core/input_error.h>
+#include <granulo/fit/least_squares.h>
+
+#include <boost/math/distributions/students_t.hpp>
+
+#include <Eigen/Dense>
+#include <unsupported/Eigen/LevenbergMarquardt>
+
+#include <algorithm>
+#include <cmath>
+
+namespace granulo::fit
+{
+  namespace
+  {
+    /// Eigen functor over the fit variables x (ln p or p).
+    struct Functor : Eigen::DenseFunctor<double>
+    {
+      Functor(const LeastSquaresProblem &problem)
+        : Eigen::DenseFunctor<double>(problem.names.size(), problem.n_residuals)
+        , problem(problem)
+      {}
+
+      std::vector<double> natural(const InputType &x) const
+      {
+        std::vector<double> p(x.size());
+        for (Eigen::Index k = 0; k < x.size(); ++k)
+          {
+            const double v = problem.log_scale[k] ? std::exp(x[k]) : x[k];
+            p[k] = std::clamp(v, problem.lower[k], problem.upper[k]);
+          }
+        return p;
+      }
+
+      /// false if the model failed at x (fvec is then a bad value).
+      bool evaluate(const InputType &x, ValueType &fvec)
+      {
+        ++evaluations;
+        std::vector<double> r(problem.n_residuals);
+        const bool          ok = problem.residuals(natural(x), r);
+        fvec.resize(problem.n_residuals);
+        if (!ok || !all_finite(r))
+          {
+            // A failed evaluation looks like a step that made things much
+            // worse, so LM shortens it.
+            const double level =
+              10. * std::max(1., last_good_norm) / std::sqrt(double(problem.n_residuals));
+            fvec.setConstant(level);
+            return false;
+          }
+        for (unsigned int i = 0; i < problem.n_residuals; ++i)
+          fvec[i] = r[i];
+        last_good_norm = fvec.norm();
+        return true;
+      }
+
+      int operator()(const InputType &x, ValueType &fvec)
+      {
+        if (evaluations >= problem.max_evaluations)
+          return -1;
+        evaluate(x, fvec);
+        return 0;
+      }
+
+      int df(const InputType &x, JacobianType &fjac)
+      {
+        if (evaluations + x.size() + 1 > problem.max_evaluations)
+          return -1;
+        ValueType f0, f1;
+        evaluate(x, f0);
+        fjac.resize(problem.n_residuals, x.size());
+        for (Eigen::Index k = 0; k < x.size(); ++k)
+          {
+            InputType    xk = x;
+            const double h  = problem.difference_step * std::max(1., std::abs(x[k]));
+            xk[k] += h;
+            evaluate(xk, f1);
+            fjac.col(k) = (f1 - f0) / h;
+          }
+        return x.size() + 1;
+      }
+
+      static bool all_finite(const std::vector<double> &r)
+      {
+        for (const double v : r)
+          if (!std::isfinite(v))
+            return false;
+        return true;
+      }
+
+      const LeastSquaresProblem &problem;
+      unsigned int               evaluations    = 0;
+      double                     last_good_norm = 1.;
+    };
+
+    std::string status_name(const Eigen::LevenbergMarquardtSpace::Status s)
+    {
+      using namespace Eigen::LevenbergMarquardtSpace;
+      switch (s)
+        {
+          case RelativeReductionTooSmall:
+            return "relative reduction of the misfit below tolerance";
+          case RelativeErrorTooSmall:
+            return "relative change of the parameters below tolerance";
+          case RelativeErrorAndReductionTooSmall:
+            return "relative change of misfit and parameters below tolerance";
+          case CosinusTooSmall:
+            return "residuals orthogonal to the Jacobian";
+          case TooManyFunctionEvaluation:
+          case UserAsked:
+            return "evaluation budget exhausted";
+          case FtolTooSmall:
+          case XtolTooSmall:
+          case GtolTooSmall:
+            return "tolerance too small, no further improvement possible";
+          default:
+            return "improper input";
+        }
+    }
+  } // namespace
+
+  LeastSquaresResult solve_least_squares(const LeastSquaresProblem &problem,
+                                         const std::string         &context)
+  {
+    const unsigned int n = problem.names.size();
+    if (problem.n_residuals <= n)
+      throw core::InputError(context + ": " + std::to_string(problem.n_residuals) +
+                             " data points are too few to fit " + std::to_string(n) +
+                             " parameter(s) with an interval (need at least " +
+                             std::to_string(n + 1) + ")");
+    Functor         functor(problem);
+    Eigen::VectorXd x(n);
+    for (unsigned int k = 0; k < n; ++k)
+      x[k] = problem.log_scale[k] ? std::log(problem.start[k]) : problem.start[k];
+
+    Eigen::LevenbergMarquardt<Functor> lm(functor);
+    lm.setMaxfev(problem.max_evaluations);
+    lm.setXtol(1e-8);
+    lm.setFtol(1e-10);
+    const auto status = lm.minimize(x);
+
+    using namespace Eigen::LevenbergMarquardtSpace;
+    LeastSquaresResult result;
+    result.status    = status_name(status);
+    result.converged = status == RelativeReductionTooSmall ||
+                       status == RelativeErrorTooSmall ||
+                       status == RelativeErrorAndReductionTooSmall ||
+                       status == CosinusTooSmall || status == FtolTooSmall ||
+                       status == XtolTooSmall || status == GtolTooSmall;
+
+    // Fresh residuals and Jacobian at the optimum for the covariance.
+    Eigen::MatrixXd J;
+    Eigen::VectorXd f;
+    bool            ok = true;
+    if (result.converged)
+      {
+        Functor final_functor(problem);
+        {
+          Functor::ValueType f0;
+          ok = final_functor.evaluate(x, f0);
+          f  = f0;
+        }
+        J.resize(problem.n_residuals, n);
+        for (unsigned int k = 0; ok && k < n; ++k)
+          {
+            Eigen::VectorXd    xk = x;
+            const double       h  = problem.difference_step * std::max(1., std::abs(x[k]));
+            Functor::ValueType f1;
+            xk[k] += h;
+            ok    = final_functor.evaluate(xk, f1);
+            J.col(k) = (f1 - f) / h;
+          }
+        functor.evaluations += final_functor.evaluations;
+        if (!ok)
+          {
+            result.converged = false;
+            result.status    = "the model failed next to the optimum";
+          }
+      }
+    result.evaluations = functor.evaluations;
+    const auto p       = functor.natural(x);
+    result.values      = p;
+    if (!result.converged)
+      return result;
+
+    result.residuals.assign(f.data(), f.data() + f.size());
+    result.misfit             = f.squaredNorm();
+    result.degrees_of_freedom = problem.n_residuals - n;
+    result.reduced_chi2       = result.misfit / result.degrees_of_freedom;
+    const Eigen::MatrixXd JTJ = J.transpose() * J;
+    Eigen::FullPivLU<Eigen::MatrixXd> lu(JTJ);
+    if (!lu.isInvertible())
+      {
+        result.converged = false;
+        result.status    = "the data do not determine every parameter (singular Jacobian)";
+        return result;
+      }
+    const Eigen::MatrixXd C = result.reduced_chi2 * lu.inverse();
+    result.covariance.assign(n * n, 0.);
+    for (unsigned int i = 0; i < n; ++i)
+      for (unsigned int j = 0; j < n; ++j)
+        result.covariance[i * n + j] = C(i, j);
+    const boost::math::students_t t(result.degrees_of_freedom);
+    result.t_quantile = boost::math::quantile(t, 0.975);
+    for (unsigned int k = 0; k < n; ++k)
+      {
+        FittedParameter q;
+        q.name           = problem.names[k];
+        q.value          = p[k];
+        q.log_scale      = problem.log_scale[k];
+        q.standard_error = std::sqrt(std::max(0., C(k, k)));
+        const double w   = result.t_quantile * q.standard_error;
+        if (q.log_scale)
+          {
+            q.ci95_low  = std::exp(x[k] - w);
+            q.ci95_high = std::exp(x[k] + w);
+          }
+        else
+          {
+            q.ci95_low  = x[k] - w;
+            q.ci95_high = x[k] + w;
+          }
+        result.parameters.push_back(q);
+      }
+    return result;
+  }
+
+  std::pair<double, double> derived_interval(const LeastSquaresResult &result,
+                                             const double              value,
+                                             const std::vector<double> &gradient,
+                                             const bool                log_q)
+  {
+    const std::size_t n   = gradient.size();
+    double            var = 0;
+    for (std::size_t i = 0; i < n; ++i)
+      for (std::size_t j = 0; j < n; ++j)
+        var += gradient[i] * result.covariance[i * n + j] * gradient[j];
+    const double w = result.t_quantile * std::sqrt(std::max(0., var));
+    if (log_q)
+      return {value * std::exp(-w), value * std::exp(w)};
+    return {value - w, value + w};
+  }
+} // namespace granulo::fit

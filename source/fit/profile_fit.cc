@@ -1,0 +1,235 @@
+// Type = profile: the cooperativity amplitude A (and, when listed, the
+// exponent, mu_s or the local-law parameters) fitted to a measured velocity
+// profile with the 1D steady solver as the forward model.
+
+#include <granulo/core/input_error.h>
+#include <granulo/fem/steady_solver.h>
+#include <granulo/fit/fits.h>
+
+#include <cmath>
+#include <iostream>
+#include <sstream>
+
+namespace granulo::fit
+{
+  namespace
+  {
+    /// A rheology entry a profile fit may adjust.
+    struct ModelParameter
+    {
+      const char *name;
+      double fem::Rheology::*field;
+      bool                   log_scale;
+      double                 lower, upper;
+    };
+
+    const ModelParameter model_parameters[] = {
+      {"Nonlocal amplitude", &fem::Rheology::A, true, 1e-3, 1e2},
+      {"Cooperativity exponent", &fem::Rheology::nu, false, 0.05, 2.},
+      {"mu_s", &fem::Rheology::mu_s, false, 1e-3, 5.},
+      {"b", &fem::Rheology::b, true, 1e-4, 1e3},
+      {"mu_2", &fem::Rheology::mu_2, false, 1e-3, 10.},
+      {"I_0", &fem::Rheology::I_0, true, 1e-5, 1e2}};
+
+    bool applies(const ModelParameter &m, const fem::Rheology &r)
+    {
+      const std::string n = m.name;
+      if ((n == "Nonlocal amplitude" || n == "Cooperativity exponent") &&
+          r.model != fem::Rheology::Model::nonlocal)
+        return false;
+      if (n == "b")
+        return r.law == fem::Rheology::Law::linear;
+      if (n == "mu_2" || n == "I_0")
+        return r.law == fem::Rheology::Law::jop;
+      return true;
+    }
+  } // namespace
+
+  FitOutcome fit_profile(const fem::ProblemParameters &scene, const FitParameters &fit)
+  {
+    if (scene.dimension != 1)
+      throw core::InputError(fit.prm_file + ": Dimension: profile fits use the 1D "
+                             "solver as their forward model (set Dimension = 1)");
+    // which parameters
+    std::vector<const ModelParameter *> chosen;
+    const std::vector<std::string>      names =
+      fit.parameters.empty() ? std::vector<std::string>{"Nonlocal amplitude"} : fit.parameters;
+    for (const auto &n : names)
+      {
+        const ModelParameter *m = nullptr;
+        for (const auto &c : model_parameters)
+          if (n == c.name && applies(c, scene.rheology))
+            m = &c;
+        if (!m)
+          {
+            std::string list;
+            for (const auto &c : model_parameters)
+              if (applies(c, scene.rheology))
+                list += (list.empty() ? "" : ", ") + std::string(c.name);
+            throw core::InputError(fit.parameters_entry() + ": '" + n +
+                                   "' names no parameter of the " +
+                                   scene.rheology.model_name() + " " +
+                                   scene.rheology.law_name() + " profile model (" + list + ")");
+          }
+        chosen.push_back(m);
+      }
+
+    const VelocityData data = read_velocity_profile(fit, scene);
+    std::vector<std::size_t> fitted;
+    double                   vmin = data.v_max;
+    for (std::size_t i = 0; i < data.x.size(); ++i)
+      if (data.used[i])
+        {
+          fitted.push_back(i);
+          vmin = std::min(vmin, std::abs(data.v[i]));
+        }
+    const bool log_misfit =
+      fit.misfit == FitParameters::Misfit::log_velocity ||
+      (fit.misfit == FitParameters::Misfit::automatic && data.v_max > 10. * vmin);
+
+    // weights: sigma of ln v is err / |v| (relative errors); without errors
+    // every point has the same weight (the same relative error in ln v,
+    // the largest speed as the error scale in v)
+    std::vector<double> sigma(data.x.size());
+    for (std::size_t i = 0; i < data.x.size(); ++i)
+      sigma[i] = data.has_errors ? (log_misfit ? data.err[i] / std::abs(data.v[i]) : data.err[i]) :
+                                   (log_misfit ? 1. : data.v_max);
+    auto residual = [&](const std::size_t i, const double v_model) {
+      if (log_misfit)
+        return std::log(std::max(v_model * data.sign, 1e-300) / std::abs(data.v[i])) / sigma[i];
+      return (v_model - data.v[i]) / sigma[i];
+    };
+
+    fem::ProblemParameters base = scene;
+    base.solver.verbose         = false;
+    unsigned int forward_solves = 0;
+    auto with_values = [&](const std::vector<double> &p) {
+      fem::ProblemParameters q = base;
+      for (std::size_t k = 0; k < chosen.size(); ++k)
+        q.rheology.*(chosen[k]->field) = p[k];
+      return q;
+    };
+    // One solver per evaluation: the public API fixes the parameters at
+    // construction, and solve() starts from its own stress-level shooting
+    // state (2-3 Newton iterations), which a previous solution would not
+    // improve on.
+    auto forward = [&](const fem::ProblemParameters &q,
+                       std::unique_ptr<fem::SteadySolver<1>> &solver) {
+      ++forward_solves;
+      solver = std::make_unique<fem::SteadySolver<1>>(q);
+      solver->setup();
+      return solver->solve().converged;
+    };
+
+    LeastSquaresProblem problem;
+    for (const auto *m : chosen)
+      {
+        problem.names.push_back(m->name);
+        problem.start.push_back(std::clamp(scene.rheology.*(m->field), m->lower, m->upper));
+        problem.log_scale.push_back(m->log_scale);
+        problem.lower.push_back(m->lower);
+        problem.upper.push_back(m->upper);
+      }
+    problem.n_residuals     = fitted.size();
+    problem.max_evaluations = fit.max_forward_solves;
+    problem.residuals = [&](const std::vector<double> &p, std::vector<double> &r) {
+      std::unique_ptr<fem::SteadySolver<1>> solver;
+      const auto                            q = with_values(p);
+      if (q.rheology.law == fem::Rheology::Law::jop && q.rheology.mu_2 <= q.rheology.mu_s)
+        return false;
+      try
+        {
+          if (!forward(q, solver))
+            return false;
+        }
+      catch (const std::exception &)
+        {
+          return false;
+        }
+      for (std::size_t k = 0; k < fitted.size(); ++k)
+        r[k] = residual(fitted[k],
+                        solver->point_values(dealii::Point<1>(data.x[fitted[k]])).velocity);
+      return true;
+    };
+
+    const LeastSquaresResult ls =
+      solve_least_squares(problem, data.file + " (" + std::to_string(data.x.size()) +
+                                     " points, " + std::to_string(fitted.size()) + " fitted)");
+    if (!ls.converged)
+      throw core::SolveError(fit.prm_file + ": Fit: the profile fit did not converge (" +
+                             ls.status + ") after " + std::to_string(forward_solves) +
+                             " forward solves; no output written");
+
+    // the fitted model everywhere
+    std::unique_ptr<fem::SteadySolver<1>> solver;
+    const auto                            best = with_values(ls.values);
+    if (!forward(best, solver))
+      throw core::SolveError(fit.prm_file + ": Fit: the solve at the fitted values failed");
+
+    FitOutcome out;
+    out.fits.push_back(ls);
+    out.forward_solves = forward_solves;
+    const std::string q = data.velocity_name;
+    for (std::size_t i = 0; i < data.x.size(); ++i)
+      {
+        const double vm = solver->point_values(dealii::Point<1>(data.x[i])).velocity;
+        out.points.push_back({q, data.x[i], data.v[i], data.err[i], vm,
+                              log_misfit ? std::log(std::max(vm * data.sign, 1e-300) /
+                                                    std::max(std::abs(data.v[i]), 1e-300)) :
+                                           vm - data.v[i],
+                              data.used[i]});
+      }
+    for (const auto &pv : solver->profile())
+      out.curve.emplace_back(q, pv.coordinate, pv.velocity);
+    out.panels.push_back({q, data.position_name + " [m]", q + " [m/s]",
+                          log_misfit ? "ln(model / data)" : "model - data [m/s]",
+                          false, log_misfit});
+    for (std::size_t k = 0; k < chosen.size(); ++k)
+      out.fitted_entries[std::string("Rheology/") + chosen[k]->name] = ls.values[k];
+
+    // xi/d at mu = 1.1 mu_s: xi/d = A (0.1 mu_s)^-nu, interval by the delta
+    // method in ln(xi/d) = ln A - nu ln(0.1 mu_s)
+    const auto  &rh  = best.rheology;
+    const double xid = rh.A * std::pow(0.1 * rh.mu_s, -rh.nu);
+    std::vector<double> grad(chosen.size(), 0.);
+    for (std::size_t k = 0; k < chosen.size(); ++k)
+      {
+        const std::string n = chosen[k]->name;
+        if (n == "Nonlocal amplitude")
+          grad[k] = 1.;
+        else if (n == "Cooperativity exponent")
+          grad[k] = -std::log(0.1 * rh.mu_s);
+        else if (n == "mu_s")
+          grad[k] = -rh.nu / rh.mu_s;
+      }
+    const auto xid_ci = derived_interval(ls, xid, grad, true);
+    out.extra["xi_over_d_at_1.1_mu_s"] = {{"value", xid}, {"ci95", {xid_ci.first, xid_ci.second}},
+                                          {"definition", "xi/d = A |mu - mu_s|^-nu at mu = 1.1 mu_s"}};
+    out.extra["type"]     = "profile";
+    out.extra["data_file"] = data.file;
+    out.extra["misfit_definition"] =
+      log_misfit ? (data.has_errors ?
+                      "sum of (ln(v_model/v_data) / (err/|v_data|))^2: ln v, weighted by the relative errors" :
+                      "sum of ln(v_model/v_data)^2: ln v, equal weights (the same relative error everywhere)") :
+                   (data.has_errors ? "sum of ((v_model - v_data)/err)^2" :
+                                      "sum of ((v_model - v_data)/v_max)^2");
+    out.extra["points_in_file"]          = data.x.size();
+    out.extra["left_out_below_velocity_floor"] = data.n_below_floor;
+    out.extra["left_out_small_displacement"]   = data.n_small_displacement;
+    out.extra["start"]                   = nlohmann::json::object();
+    for (std::size_t k = 0; k < chosen.size(); ++k)
+      out.extra["start"][chosen[k]->name] = problem.start[k];
+    out.extra["forward_model"] = "granulo 1D steady solver (" + best.rheology.model_name() + ", " +
+                                 best.rheology.law_name() + " law, " +
+                                 std::to_string(solver->n_dofs()) + " unknowns), one solver per "
+                                 "evaluation, each from its stress-level shooting start";
+    out.extra["torques_at_fit"] = solver->wall_loads();
+    std::ostringstream title;
+    title << "profile fit: ";
+    for (const auto &p : ls.parameters)
+      title << p.name << " = " << p.value << " [" << p.ci95_low << ", " << p.ci95_high << "]  ";
+    title << " xi/d(1.1 mu_s) = " << xid;
+    out.title = title.str();
+    return out;
+  }
+} // namespace granulo::fit

@@ -1,0 +1,76 @@
+#!/bin/bash
+# granulo fit / compare on bad input: one line naming the file and line or
+# entry, a non-zero exit, no output directory and no staging folder left.
+set -u
+granulo=$1
+src=$2
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+cd "$work"
+failures=0
+count=0
+cp "$src/prm/fit-couette-xi.prm" fit.prm
+mkdir -p data
+good="$src/prm/data/couette-xi-profile.csv"
+
+expect_error() { # name expected-text args...
+  local name=$1 text=$2
+  shift 2
+  count=$((count + 1))
+  rm -rf out
+  "$granulo" "$@" > stdout.txt 2> stderr.txt
+  local rc=$?
+  local lines
+  lines=$(grep -c . stderr.txt)
+  if [ $rc -eq 0 ] || [ "$lines" -ne 1 ] || ! grep -q -- "$text" stderr.txt || [ -e out ] ||
+     ls -a | grep -q partial; then
+    echo "FAIL $name: rc=$rc lines=$lines: $(cat stderr.txt)"
+    failures=$((failures + 1))
+  else
+    echo "ok   $name: $(cat stderr.txt)"
+  fi
+}
+fit() { # data-file expected-text name [more --set]
+  local data=$1 text=$2 name=$3
+  shift 3
+  expect_error "$name" "$text" fit fit.prm --set "Fit/Data file=$data" --set Output/Directory=out "$@"
+}
+
+grep -v '^#' "$good" | sed 's/v_theta_err/v_err/; s/^r,v_theta,/r,v,/' > data/missing.csv
+fit data/missing.csv "missing.csv: no column 'v_theta'" "missing column"
+grep -v '^#' "$good" | sed '5s/^\([^,]*\),[^,]*,/\1,fast,/' > data/text.csv
+fit data/text.csv "text.csv:5: column 'v_theta': 'fast' is not a number" "non-numeric cell"
+grep -v '^#' "$good" | awk 'NR==6{l=$0; next} NR==7{print; print l; next} {print}' > data/unsorted.csv
+fit data/unsorted.csv "unsorted.csv:7: column 'r': unsorted" "unsorted positions"
+grep -v '^#' "$good" | awk 'NR==6{print; print; next} {print}' > data/duplicate.csv
+fit data/duplicate.csv "duplicate.csv:7: column 'r': duplicate" "duplicate positions"
+grep -v '^#' "$good" | sed '9s/^\([^,]*\),[^,]*,/\1,nan,/' > data/nan.csv
+fit data/nan.csv "nan.csv:9: column 'v_theta' is not finite" "NaN"
+grep -v '^#' "$good" | head -2 > data/short.csv
+fit data/short.csv "short.csv (1 points, 1 fitted): 1 data points are too few" "too few points"
+grep -v '^#' "$good" | sed '20s/^\([^,]*\),\([^,]*\),/\1,-\2,/' > data/sign.csv
+fit data/sign.csv "sign.csv:20: v_theta = -.* opposite sign" "velocity sign change"
+grep -v '^#' "$good" | sed '3s/^0.0603,/0.13,/' > data/outside.csv
+fit data/outside.csv "outside.csv:4: column 'r': unsorted position 0.0606" "position beyond the cell (unsorted)"
+printf 'r,v_theta\n0.05,1\n0.07,0.5\n0.08,0.1\n' > data/outside2.csv
+fit data/outside2.csv "outside2.csv:2: r = 0.05 lies outside the cell" "position outside the cell"
+fit data/none.csv "none.csv: cannot open data file" "missing data file"
+fit "$good" "fit.prm: Fit/Parameters: 'Nonlocal amplitud' names no parameter" "unknown parameter" \
+  --set "Fit/Parameters=Nonlocal amplitud"
+fit "$good" "fit.prm: Fit/Parameters: 'b' names no parameter of the nonlocal jop" "parameter of another law" \
+  --set "Fit/Parameters=b" --set "Rheology/Local law=jop"
+fit "$good" "fit.prm: Fit: the profile fit did not converge" "fit not converged" \
+  --set "Fit/Maximum forward solves=3"
+printf 'I,mu\n0.01,0.4\n0.1,0.45\n' > data/mu.csv
+expect_error "local rheology: too few points" "mu.csv (mu(I)): 2 data points are too few" \
+  fit fit.prm --set "Fit/Type=local rheology" --set "Fit/Data file=data/mu.csv" \
+  --set "Rheology/Local law=jop" --set "Fit/Parameters=" --set Output/Directory=out
+expect_error "local rheology: phi without phi column" "needs phi, and" \
+  fit fit.prm --set "Fit/Type=local rheology" --set "Fit/Data file=data/mu.csv" \
+  --set "Fit/Parameters=mu_s, Maximum packing fraction" --set Output/Directory=out
+expect_error "compare: bad data file" "nan.csv:9: column 'v_theta' is not finite" \
+  compare "$src/prm/compare-couette.prm" --set "Compare/Data file=$work/data/nan.csv" \
+  --set Output/Directory=out
+
+echo "$((count - failures)) passed, $failures failed"
+[ $failures -eq 0 ]
