@@ -154,22 +154,26 @@ namespace granulo::fit
     bool            ok = true;
     if (result.converged)
       {
-        Functor final_functor(problem);
+        // the optimum is evaluated last, so that a caller's model state
+        // (e.g. a forward solver) is that of the optimum afterwards
+        Functor                         final_functor(problem);
+        std::vector<Functor::ValueType> shifted(n);
+        std::vector<double>             steps(n);
+        for (unsigned int k = 0; ok && k < n; ++k)
+          {
+            Eigen::VectorXd xk = x;
+            steps[k]           = problem.difference_step * std::max(1., std::abs(x[k]));
+            xk[k] += steps[k];
+            ok = final_functor.evaluate(xk, shifted[k]);
+          }
         {
           Functor::ValueType f0;
-          ok = final_functor.evaluate(x, f0);
+          ok = ok && final_functor.evaluate(x, f0);
           f  = f0;
         }
         J.resize(problem.n_residuals, n);
         for (unsigned int k = 0; ok && k < n; ++k)
-          {
-            Eigen::VectorXd    xk = x;
-            const double       h  = problem.difference_step * std::max(1., std::abs(x[k]));
-            Functor::ValueType f1;
-            xk[k] += h;
-            ok    = final_functor.evaluate(xk, f1);
-            J.col(k) = (f1 - f) / h;
-          }
+          J.col(k) = (shifted[k] - f) / steps[k];
         functor.evaluations += final_functor.evaluations;
         if (!ok)
           {

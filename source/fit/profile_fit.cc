@@ -132,6 +132,9 @@ namespace granulo::fit
       }
     problem.n_residuals     = fitted.size();
     problem.max_evaluations = fit.max_forward_solves;
+    // the solver of the last successful evaluation (the optimum, at the end)
+    std::unique_ptr<fem::SteadySolver<1>> last_solver;
+    std::vector<double>                   last_values;
     problem.residuals = [&](const std::vector<double> &p, std::vector<double> &r) {
       std::unique_ptr<fem::SteadySolver<1>> solver;
       const auto                            q = with_values(p);
@@ -149,6 +152,8 @@ namespace granulo::fit
       for (std::size_t k = 0; k < fitted.size(); ++k)
         r[k] = residual(fitted[k],
                         solver->point_values(dealii::Point<1>(data.x[fitted[k]])).velocity);
+      last_solver = std::move(solver);
+      last_values = p;
       return true;
     };
 
@@ -163,7 +168,9 @@ namespace granulo::fit
     // the fitted model everywhere
     std::unique_ptr<fem::SteadySolver<1>> solver;
     const auto                            best = with_values(ls.values);
-    if (!forward(best, solver))
+    if (last_values == ls.values)
+      solver = std::move(last_solver);
+    else if (!forward(best, solver))
       throw core::SolveError(fit.prm_file + ": Fit: the solve at the fitted values failed");
 
     FitOutcome out;

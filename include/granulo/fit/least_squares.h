@@ -65,7 +65,8 @@ namespace granulo::fit
   /// from a fresh Jacobian at the optimum, and 95 % intervals
   /// value +- t_{0.975, n-p} sqrt(C_ii) (Boost.Math Student t), mapped
   /// through exp for log-scale parameters. Throws core::InputError if
-  /// n_residuals <= number of parameters.
+  /// n_residuals <= number of parameters. The last evaluation of
+  /// problem.residuals is at the optimum.
   LeastSquaresResult solve_least_squares(const LeastSquaresProblem &problem,
                                          const std::string         &context);
 
