@@ -1,9 +1,9 @@
-// Every entry of `granulo dem`, declared and parsed in one place (the only
-// DEM translation unit that includes deal.II).
-
-#include <deal.II/base/parameter_handler.h>
+// Every entry of `granulo dem`, declared and parsed in one place, with
+// granulo's own reader of deal.II-format parameter files (the DEM does not
+// load deal.II).
 
 #include <granulo/core/input_error.h>
+#include <granulo/core/parameter_handler.h>
 #include <granulo/core/parameter_io.h>
 #include <granulo/dem/parameters.h>
 
@@ -11,14 +11,16 @@
 
 namespace granulo::dem
 {
-  using dealii::Patterns::Bool;
-  using dealii::Patterns::Double;
-  using dealii::Patterns::Integer;
-  using dealii::Patterns::List;
-  using dealii::Patterns::Selection;
-  using dealii::Patterns::Anything;
+  using core::ParameterHandler;
+  using core::Patterns::Anything;
+  using core::Patterns::Bool;
+  using core::Patterns::Double;
+  using core::Patterns::FileName;
+  using core::Patterns::Integer;
+  using core::Patterns::List;
+  using core::Patterns::Selection;
 
-  void declare_parameters(dealii::ParameterHandler &prm)
+  void declare_parameters(ParameterHandler &prm)
   {
     prm.declare_entry("Scene", "simple-shear",
                       Selection("simple-shear|plane-shear-gravity|annular|lammps-data|lammps-dump"),
@@ -81,7 +83,15 @@ namespace granulo::dem
     prm.declare_entry("Neighbor skin", "0.1", Double(0),
                       "Verlet skin as a fraction of the largest diameter (>= 0); the list is "
                       "rebuilt when a sphere has moved half of it.");
-    prm.declare_entry("Number of steps", "100000", Integer(0), "Time steps of the run (>= 0).");
+    prm.declare_entry("Number of steps", "100000", Integer(0),
+                      "Time steps of the measured run, after the preparation (>= 0).");
+    prm.declare_entry("Preparation strain", "1", Double(0),
+                      "Length of the preparation stage, as nominal shear strain (imposed shear "
+                      "rate times time; annulus Omega R_in / (R_out - R_in), plane shear plate "
+                      "velocity / gap; >= 0). The loose initial packing is sheared under its "
+                      "stress control (servo or load) for this strain before the Number of steps "
+                      "of the measured run start; nothing is averaged during it (the time series "
+                      "records it). Scenes without an imposed shear have no preparation.");
     prm.declare_entry("Threads", "0", Integer(0),
                       "OpenMP threads (0: OMP_NUM_THREADS or all cores). Results do not "
                       "depend on it.");
@@ -142,11 +152,11 @@ namespace granulo::dem
     prm.leave_subsection();
 
     prm.enter_subsection("LAMMPS");
-    prm.declare_entry("Data file", "", Anything(), "LAMMPS data file (atom_style sphere), Scene = lammps-data.");
-    prm.declare_entry("Dump file", "", Anything(),
+    prm.declare_entry("Data file", "", FileName(), "LAMMPS data file (atom_style sphere), Scene = lammps-data.");
+    prm.declare_entry("Dump file", "", FileName(),
                       "LAMMPS text dump (id type x y z vx vy vz radius [c_s[1..6] from "
                       "compute stress/atom NULL virial]), Scene = lammps-dump.");
-    prm.declare_entry("Contact dump file", "", Anything(),
+    prm.declare_entry("Contact dump file", "", FileName(),
                       "Optional LAMMPS local dump with the contacts of the frames of Dump file "
                       "(ENTRIES id_I id_J fx fy fz: compute property/local patom1 patom2 and "
                       "compute pair/local fx fy fz); the contact stress then comes from it.");
@@ -166,7 +176,10 @@ namespace granulo::dem
     prm.declare_entry("Number of bins", "10", Integer(1), "Bins of profile.csv along y or r (>= 1).");
     prm.declare_entry("Number of blocks", "10", Integer(1), "Blocks of the steady window for error bars (>= 1).");
     prm.declare_entry("Averaging start", "0.5", Double(0, 1),
-                      "Fraction of the run after which the flow counts as steady, in [0,1].");
+                      "Earliest start of the averaging window, as a fraction of the measured run "
+                      "(after the preparation), in [0,1]. The window then starts where phi, P "
+                      "and mu have stopped drifting (summary.json: window), at the latest at "
+                      "three quarters of the sampled part.");
     prm.declare_entry("Progress interval", "10", Double(0), "Seconds of wall time between progress lines (0: none).");
     prm.leave_subsection();
 
@@ -193,7 +206,7 @@ namespace granulo::dem
     int axis(const std::string &a) { return a == "x" ? 0 : (a == "y" ? 1 : 2); }
   } // namespace
 
-  RunParameters parse_parameters(dealii::ParameterHandler &prm, const std::string &file)
+  RunParameters parse_parameters(ParameterHandler &prm, const std::string &file)
   {
     RunParameters p;
     p.prm_file = file;
@@ -233,6 +246,7 @@ namespace granulo::dem
     p.min_steps_per_contact = prm.get_double("Minimum steps per contact");
     p.skin                  = prm.get_double("Neighbor skin");
     p.n_steps               = prm.get_integer("Number of steps");
+    p.preparation_strain    = prm.get_double("Preparation strain");
     p.threads               = prm.get_integer("Threads");
     prm.leave_subsection();
 

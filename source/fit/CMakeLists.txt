@@ -20,5 +20,5 @@ add_library(granulo_fit STATIC
   compare_command.cc)
 granulo_setup_target(granulo_fit)
 target_include_directories(granulo_fit PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
-target_link_libraries(granulo_fit granulo_fem granulo_core Eigen3::Eigen
+target_link_libraries(granulo_fit granulo_fem granulo_core_dealii granulo_core Eigen3::Eigen
   nlohmann_json::nlohmann_json)

@@ -8,7 +8,7 @@
 #include <granulo/core/input_error.h>
 #include <granulo/core/output_directory.h>
 #include <granulo/fem/steady_solver.h>
-#include <granulo/fit/commands.h>
+#include <granulo/fem/commands.h>
 #include <granulo/fit/fits.h>
 
 #include <algorithm>
@@ -313,7 +313,11 @@ namespace granulo::fit
       return 0;
     }
   } // namespace
+} // namespace granulo::fit
 
+namespace granulo::fem
+{
+  // declared with the other finite-element commands in granulo/fem/commands.h
   core::Command make_compare_command()
   {
     core::Command c;
@@ -321,9 +325,9 @@ namespace granulo::fit
     c.summary = "local vs non-local model on the same scene: profiles, torques, lambda, report";
     c.declare_parameters = [](dealii::ParameterHandler &prm) {
       fem::ProblemParameters::declare_parameters(prm);
-      declare_compare_parameters(prm);
+      fit::declare_compare_parameters(prm);
     };
-    c.run = run_compare;
+    c.run = fit::run_compare;
     return c;
   }
-} // namespace granulo::fit
+} // namespace granulo::fem

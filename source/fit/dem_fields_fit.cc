@@ -37,7 +37,7 @@ namespace granulo::fit
     const std::string disp = t.first_present({"displacement", "mean_displacement"});
     if (!disp.empty())
       for (std::size_t i = 0; i < n; ++i)
-        moved[i] = t.column(disp)[i] >= fit.minimum_displacement * scene.material.grain_diameter;
+        moved[i] = t.column(disp)[i] >= fit.minimum_displacement; // in mean diameters
 
     fem::Rheology rh = scene.rheology;
     rh.d             = scene.material.grain_diameter;

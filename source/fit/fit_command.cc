@@ -3,14 +3,15 @@
 
 #include <granulo/core/input_error.h>
 #include <granulo/core/output_directory.h>
-#include <granulo/fit/commands.h>
+#include <granulo/fem/commands.h>
 #include <granulo/fit/fits.h>
 
 #include <iomanip>
 #include <iostream>
 
-namespace granulo::fit
+namespace granulo::fem
 {
+  // declared with the other finite-element commands in granulo/fem/commands.h
   core::Command make_fit_command()
   {
     core::Command c;
@@ -18,10 +19,11 @@ namespace granulo::fit
     c.summary = "calibration: mu(I)/phi(I), A and xi from profiles or DEM fields, shear-band widths";
     c.declare_parameters = [](dealii::ParameterHandler &prm) {
       fem::ProblemParameters::declare_parameters(prm);
-      FitParameters::declare_parameters(prm);
+      fit::FitParameters::declare_parameters(prm);
     };
     c.run = [](dealii::ParameterHandler &prm, const std::string &prm_file) {
       dealii::Timer          timer;
+      using namespace granulo::fit;
       fem::ProblemParameters scene;
       scene.parse_parameters(prm, prm_file);
       FitParameters fit;
@@ -60,4 +62,4 @@ namespace granulo::fit
     };
     return c;
   }
-} // namespace granulo::fit
+} // namespace granulo::fem

@@ -24,7 +24,7 @@ namespace granulo::fit
     prm.declare_entry("Data file", "", Anything(),
                       "CSV read by its header names (relative paths resolve against "
                       "this file's folder). profile / shear band: r or y, v_theta or "
-                      "v_x, optional v_theta_err / v_x_err, optional displacement [m]; "
+                      "v_x, optional v_theta_err / v_x_err, optional displacement [d]; "
                       "local rheology: I, mu, optional phi, mu_err, phi_err, or a "
                       "granulo dem Lees-Edwards output folder, or a folder of them; "
                       "dem fields: r or y, g, mu, P, optional g_err, mu_err.");
@@ -43,7 +43,8 @@ namespace granulo::fit
                       "out of profile and shear-band fits (their ln v is noise).");
     prm.declare_entry("Minimum displacement", "1", Double(0.),
                       "Bins whose grains moved less than this many grain diameters over "
-                      "the averaging window (data column `displacement`, m) are left out.");
+                      "the averaging window (data column `displacement`, in mean grain diameters, "
+                      "as granulo dem writes it) are left out.");
     prm.declare_entry("Maximum forward solves", "100", Integer(1),
                       "Budget of model evaluations (forward solves for a profile fit); "
                       "a fit that needs more is reported as not converged.");

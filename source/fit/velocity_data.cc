@@ -63,7 +63,7 @@ namespace granulo::fit
       {
         const auto &s = table.column(disp);
         for (std::size_t i = 0; i < n; ++i)
-          if (s[i] < fit.minimum_displacement * scene.material.grain_diameter)
+          if (s[i] < fit.minimum_displacement) // granulo dem: in mean diameters
             {
               d.used[i] = false;
               ++d.n_small_displacement;

@@ -22,3 +22,7 @@ add_test(NAME cli.example_fit_mu_of_I
 add_test(NAME cli.example_compare_couette
          COMMAND $<TARGET_FILE:granulo> compare ${PROJECT_SOURCE_DIR}/prm/compare-couette.prm
                  --set Output/Directory=${CMAKE_CURRENT_BINARY_DIR}/compare-couette)
+add_test(NAME cli.executables
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/executables.sh $<TARGET_FILE:granulo> ${PROJECT_SOURCE_DIR})
+add_test(NAME cli.dem_sweep
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/dem_sweep.sh $<TARGET_FILE:granulo> ${PROJECT_SOURCE_DIR})

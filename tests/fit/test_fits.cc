@@ -197,6 +197,29 @@ TEST(ShearBandFit, ExactExponential)
   EXPECT_NEAR(out.extra["fit_holds"]["to"].get<double>(), 0.12, 1e-12);
 }
 
+// Bins whose grains moved less than a diameter (granulo dem's
+// `displacement` column, in mean diameters) are left out: here they carry
+// a wrong speed, and the fit is still exact.
+TEST(ShearBandFit, LeavesOutBinsThatDidNotMove)
+{
+  const double R_in = 0.06, lambda = 5e-3;
+  const std::string file = temp_file("band-displacement.csv");
+  {
+    std::ofstream out(file);
+    out << std::setprecision(16) << "r,v_theta,displacement\n";
+    for (int i = 0; i < 30; ++i)
+      {
+        const double r    = R_in + 0.06 * i / 29.;
+        const bool   still = i >= 25;
+        out << r << ',' << R_in * std::exp(-(r - R_in) / lambda) * (still ? 10. : 1.) << ','
+            << (still ? 0.5 : 3.) << '\n';
+      }
+  }
+  const auto out = fit::fit_shear_band(couette(), fit_of(file, fit::FitParameters::Type::shear_band));
+  EXPECT_NEAR(out.fits[0].values[0], lambda, 1e-10 * lambda);
+  EXPECT_EQ(out.extra["left_out_small_displacement"].get<unsigned>(), 5u);
+}
+
 // xi from the solver's own fields: xi^2 = (g - g_loc)/lap g holds exactly in
 // the continuum, so the power law gives back A and nu (to the error of the
 // second differences on 1 mm bins).

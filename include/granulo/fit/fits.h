@@ -54,7 +54,7 @@ namespace granulo::fit
   /// (r / v_theta / v_theta_err, or y / v_x / v_x_err), checked: positions
   /// strictly increasing inside the cell, one sign of velocity (beyond the
   /// floor). Points below the floor or, when the file has a `displacement`
-  /// column, whose grains moved less than the minimum displacement, are kept
+  /// column (mean grain diameters), whose grains moved less than the minimum displacement, are kept
   /// but marked unused.
   struct VelocityData
   {
