@@ -135,8 +135,8 @@ namespace granulo::fit
 
     Eigen::LevenbergMarquardt<Functor> lm(functor);
     lm.setMaxfev(problem.max_evaluations);
-    lm.setXtol(1e-8);
-    lm.setFtol(1e-10);
+    lm.setXtol(1e-6);
+    lm.setFtol(1e-8);
     const auto status = lm.minimize(x);
 
     using namespace Eigen::LevenbergMarquardtSpace;
