@@ -76,10 +76,21 @@ namespace granulo::fit
                               const std::map<std::string, double> &entries,
                               const std::string                   &file)
   {
-    std::stringstream json;
-    prm.print_parameters(json, dealii::ParameterHandler::OutputStyle::ShortJSON);
     dealii::ParameterHandler solve_prm;
     fem::ProblemParameters::declare_parameters(solve_prm);
+    // the entries of @p prm that solve knows: the fit's own subsections
+    // (Fit, Compare) are dropped from the tree before it is read, since
+    // deal.II would otherwise leave them behind as empty subsections
+    auto tree = [](const dealii::ParameterHandler &h) {
+      std::stringstream s;
+      h.print_parameters(s, dealii::ParameterHandler::OutputStyle::ShortJSON);
+      return nlohmann::json::parse(s.str());
+    };
+    const nlohmann::json known = tree(solve_prm);
+    nlohmann::json       all   = tree(prm);
+    for (auto it = all.begin(); it != all.end();)
+      it = known.contains(it.key()) ? std::next(it) : all.erase(it);
+    std::stringstream json(all.dump());
     solve_prm.parse_input_from_json(json, true);
     for (const auto &[path, value] : entries)
       {
