@@ -102,10 +102,11 @@ if(GRANULO_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
-# Library dependency order: core <- core_dealii <- fem, core <- dem;
-# app: granulo (core, dem; no deal.II) and granulo-fem (fem).
+# Library dependency order: core <- core_dealii <- fem <- fit, core <- dem;
+# app: granulo (core, dem; no deal.II) and granulo-fem (fem, fit).
 add_subdirectory(source/core)
 add_subdirectory(source/fem)
+add_subdirectory(source/fit)
 if(EXISTS ${PROJECT_SOURCE_DIR}/source/dem/CMakeLists.txt)
   add_subdirectory(source/dem)
 endif()
