@@ -16,6 +16,7 @@ add_library(granulo_fem STATIC
   scenes/registry.cc
   scenes/annulus.cc
   scenes/plane_shear.cc
+  scenes/split_bottom.cc
   postprocessing.cc
   output_files.cc
   steady_solver.cc

@@ -1,8 +1,10 @@
 #include <deal.II/base/function.h>
+#include <deal.II/base/quadrature_lib.h>
 
 #include <deal.II/dofs/dof_tools.h>
 
 #include <deal.II/fe/fe_q.h>
+#include <deal.II/fe/fe_values.h>
 
 #include <deal.II/lac/dynamic_sparsity_pattern.h>
 #include <deal.II/lac/sparse_direct.h>
@@ -134,21 +136,37 @@ namespace granulo::fem
   void DiscreteProblem<dim>::apply_boundary_values(VectorType &u) const
   {
     const unsigned int n_components = finite_element->n_components();
+    // The value of the unknown on one wall: (speed - reference speed) x
+    // speed factor, and ln g_w where the wall fluidity is prescribed.
+    class WallValues : public Function<dim>
+    {
+    public:
+      WallValues(const DiscreteProblem<dim> &problem, unsigned int id,
+                 unsigned int n)
+        : Function<dim>(n), problem(problem), id(id)
+      {}
+      double value(const Point<dim> &p, const unsigned int c) const override
+      {
+        if (c == omega_component)
+          return problem.velocity_factor *
+                 (problem.scene.wall_speed(id, p) - problem.rigid_velocity());
+        return std::log(problem.params.boundary.wall_fluidity);
+      }
+
+    private:
+      const DiscreteProblem<dim> &problem;
+      unsigned int                id;
+    };
     for (const auto &w : scene.walls())
       {
-        Vector<double> values(n_components);
-        values[omega_component] = wall_velocity(w.second);
         std::vector<bool> mask(n_components, false);
         mask[omega_component] = true;
         if (nonlocal() && params.boundary.fluidity_condition ==
                             BoundaryParameters::FluidityCondition::prescribed)
-          {
-            values[h_component] = std::log(params.boundary.wall_fluidity);
-            mask[h_component]   = true;
-          }
+          mask[h_component] = true;
         std::map<types::global_dof_index, double> boundary_values;
         VectorTools::interpolate_boundary_values(
-          dof_handler, w.second, Functions::ConstantFunction<dim>(values),
+          dof_handler, w.second, WallValues(*this, w.second, n_components),
           boundary_values, ComponentMask(mask));
         for (const auto &bv : boundary_values)
           u[bv.first] = bv.second;
@@ -204,6 +222,54 @@ namespace granulo::fem
                                           std::log(g_guess)),
                              current);
     apply_boundary_values(current);
+    if constexpr (dim == 2)
+      newtonian_initial_guess();
+  }
+
+  template <int dim>
+  void DiscreteProblem<dim>::newtonian_initial_guess()
+  {
+    // 2D: the walls drive the flow in many ways (cylinders, a rotating
+    // bottom, a split bottom), which a straight profile cannot follow. The
+    // initial omega is the flow of a fluid of viscosity P/g at uniform g
+    // (one linear solve: the momentum equation at fixed fluidity), and the
+    // uniform g is the local fluidity at the mean shear rate of that flow.
+    if (!nonlocal())
+      return;
+    VectorType delta(current.size()), R(current.size());
+    assemble_jacobian(current, Frozen::log_fluidity, R, nullptr, false);
+    if (!solve_linearised(Frozen::log_fluidity, R, delta))
+      return;
+    current -= delta;
+    // volume-weighted mean shear rate r |grad omega|
+    const QGauss<dim> quadrature(finite_element->degree + 1);
+    FEValues<dim>     fe_values(*finite_element, quadrature,
+                            update_gradients | update_quadrature_points |
+                              update_JxW_values);
+    std::vector<Tensor<1, dim>> grad(quadrature.size());
+    const FEValuesExtractors::Scalar omega(omega_component);
+    double                           rate = 0, volume = 0;
+    for (const auto &cell : dof_handler.active_cell_iterators())
+      {
+        fe_values.reinit(cell);
+        fe_values[omega].get_function_gradients(current, grad);
+        for (unsigned int q = 0; q < quadrature.size(); ++q)
+          {
+            const double s  = physics.radial_weight(fe_values.quadrature_point(q));
+            const double dV = s * fe_values.JxW(q);
+            rate += s * grad[q].norm() * dV;
+            volume += dV;
+          }
+      }
+    const double C = params.rheology.inverse_time_scale(
+      physics.pressure(scene.gap().centre));
+    initial_I            = std::max(rate / volume / C, 1e-12);
+    const double I_guess = std::max(rate / volume / C, 1e-8);
+    const double log_g =
+      std::log(C * I_guess / params.rheology.mu_of_I(I_guess));
+    for (unsigned int i = 0; i < current.size(); ++i)
+      if (is_log_fluidity(i))
+        current[i] = log_g;
   }
 
   template <int dim>

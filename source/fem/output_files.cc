@@ -49,6 +49,12 @@ namespace granulo::fem::output_files
             solver.point_values(dealii::Point<2>(g.inner_radius, z)).mu;
           mu["outer"] =
             solver.point_values(dealii::Point<2>(g.outer_radius, z)).mu;
+          const double r = 0.5 * (g.inner_radius + g.outer_radius);
+          if (solver.parameters().boundary.rough_bottom)
+            mu["bottom"] = solver.point_values(dealii::Point<2>(r, 0.)).mu;
+          if (solver.parameters().boundary.top_plate)
+            mu["top"] =
+              solver.point_values(dealii::Point<2>(r, g.height)).mu;
         }
       return mu;
     }
@@ -99,6 +105,24 @@ namespace granulo::fem::output_files
         reg["continuation_stages"]    = report.continuation_stages;
       }
     summary["regularisation"] = reg;
+    if constexpr (dim == 2)
+      {
+        // the pressure field and the free-surface treatment
+        const Physics<dim> physics(p);
+        nlohmann::json     pressure;
+        pressure["field"] = "P = max(P_top + phi rho_s g (H - z), P_floor)";
+        pressure["top_Pa"] = physics.top_pressure();
+        pressure["bottom_Pa"] =
+          physics.pressure(dealii::Point<dim>(p.geometry.inner_radius, 0.));
+        pressure["floor_Pa"]     = p.loading.pressure_floor;
+        pressure["top_surface"]  = p.boundary.top_plate ? "plate" : "free";
+        pressure["surcharge_Pa"] = physics.surcharge();
+        pressure["surcharge_phi_rho_s_g_d"] =
+          physics.surcharge() > 0 ? p.loading.surcharge : 0.;
+        summary["pressure"] = pressure;
+        summary["junction_ramp_width_m"] =
+          p.boundary.junction_ramp_width * p.material.grain_diameter;
+      }
     return summary;
   }
 

@@ -44,11 +44,28 @@ namespace granulo::fem
   }
 
   template <int dim>
+  double Physics<dim>::surcharge() const
+  {
+    const auto &L = params.loading;
+    if (dim == 2 && !params.boundary.top_plate && L.gravity > 0)
+      return L.surcharge * params.material.solid_fraction *
+             params.material.grain_density * L.gravity *
+             params.material.grain_diameter;
+    return 0.;
+  }
+
+  template <int dim>
+  double Physics<dim>::top_pressure() const
+  {
+    return params.loading.confining_pressure + surcharge();
+  }
+
+  template <int dim>
   double Physics<dim>::pressure(const Point<dim> &p) const
   {
     const auto  &L = params.loading;
     const double H = params.geometry.height;
-    double       P = L.confining_pressure;
+    double       P = top_pressure();
     const bool   vertical_axis =
       params.coordinate_system == CoordinateSystem::cartesian || dim == 2;
     if (L.gravity > 0 && vertical_axis)

@@ -6,6 +6,7 @@
 #include <deal.II/fe/mapping_q1.h>
 
 #include <deal.II/numerics/data_out.h>
+#include <deal.II/numerics/data_postprocessor.h>
 #include <deal.II/numerics/vector_tools.h>
 
 #include <granulo/fem/postprocessing.h>
@@ -30,7 +31,11 @@ namespace granulo::fem::postprocessing
     const double factor =
       params.coordinate_system == CoordinateSystem::axisymmetric ? 2. * M_PI :
                                                                    1.;
+    // Each wall dof's reaction counts once, for the first wall that lists
+    // it (a corner dof is on two walls): the reactions of all walls then
+    // sum to minus the residual of the free dofs, zero at convergence.
     std::map<std::string, double> loads;
+    std::vector<bool>             counted(R.size(), false);
     for (const auto &w : problem.scene_of().walls())
       {
         const IndexSet wall_dofs = DoFTools::extract_boundary_dofs(
@@ -38,7 +43,11 @@ namespace granulo::fem::postprocessing
           {types::boundary_id(w.second)});
         double sum = 0;
         for (const auto i : wall_dofs)
-          sum += R[i];
+          if (!counted[i])
+            {
+              sum += R[i];
+              counted[i] = true;
+            }
         loads[w.first] = factor * sum;
       }
     return loads;
@@ -133,25 +142,85 @@ namespace granulo::fem::postprocessing
     return result;
   }
 
+  namespace
+  {
+    /// The derived fields of every output point: omega (absolute), v_theta
+    /// (or v_x), g, mu, I, P, gamma_dot, phi.
+    template <int dim>
+    class DerivedFields : public DataPostprocessor<dim>
+    {
+    public:
+      DerivedFields(const DiscreteProblem<dim> &problem)
+        : problem(problem)
+      {}
+
+      void evaluate_vector_field(
+        const DataPostprocessorInputs::Vector<dim> &inputs,
+        std::vector<Vector<double>> &computed) const override
+      {
+        for (unsigned int q = 0; q < inputs.solution_values.size(); ++q)
+          {
+            const auto v = problem.physics_of().derive(
+              inputs.evaluation_points[q],
+              inputs.solution_values[q][omega_component] +
+                problem.rigid_velocity(),
+              inputs.solution_gradients[q][omega_component],
+              problem.nonlocal() ? inputs.solution_values[q][h_component] : 0.);
+            computed[q][0] = v.omega;
+            computed[q][1] = v.velocity;
+            computed[q][2] = v.g;
+            computed[q][3] = v.mu;
+            computed[q][4] = v.I;
+            computed[q][5] = v.P;
+            computed[q][6] = v.gamma_dot;
+            computed[q][7] = v.phi;
+          }
+      }
+
+      std::vector<std::string> get_names() const override
+      {
+        const bool axisymmetric = problem.parameters().coordinate_system ==
+                                  CoordinateSystem::axisymmetric;
+        return {axisymmetric ? "omega" : "v_x_unknown",
+                axisymmetric ? "v_theta" : "v_x",
+                "g", "mu", "I", "P", "gamma_dot", "phi"};
+      }
+
+      std::vector<DataComponentInterpretation::DataComponentInterpretation>
+      get_data_component_interpretation() const override
+      {
+        return std::vector<DataComponentInterpretation::DataComponentInterpretation>(
+          8, DataComponentInterpretation::component_is_scalar);
+      }
+
+      UpdateFlags get_needed_update_flags() const override
+      {
+        return update_values | update_gradients | update_quadrature_points;
+      }
+
+    private:
+      const DiscreteProblem<dim> &problem;
+    };
+  } // namespace
+
   template <int dim>
   void write_vtu(const DiscreteProblem<dim> &problem, const std::string &directory)
   {
-    const auto  &params = problem.parameters();
-    const auto  &fe     = problem.fe();
+    const auto  &fe = problem.fe();
     DataOut<dim> data_out;
     data_out.attach_dof_handler(problem.dofs());
-    std::vector<std::string> names = {params.coordinate_system ==
-                                          CoordinateSystem::axisymmetric ?
-                                        "omega" :
-                                        "v_x"};
+    std::vector<std::string> names = {"omega_relative"};
     if (problem.nonlocal())
       names.push_back("log_g");
-    Vector<double> absolute = problem.solution();
-    for (const auto i : DoFTools::extract_dofs(
-           problem.dofs(),
-           fe.component_mask(FEValuesExtractors::Scalar(omega_component))))
-      absolute[i] += problem.rigid_velocity();
-    data_out.add_data_vector(absolute, names);
+    data_out.add_data_vector(problem.solution(), names);
+    const DerivedFields<dim> derived(problem);
+    data_out.add_data_vector(problem.solution(), derived);
+    // refinement level of every cell
+    Vector<float> level(problem.dofs().get_triangulation().n_active_cells());
+    for (const auto &cell : problem.dofs().active_cell_iterators())
+      level[cell->active_cell_index()] = cell->level();
+    data_out.add_data_vector(level, "refinement_level",
+                             DataOut<dim>::type_cell_data);
     data_out.build_patches(fe.degree);
     const std::string vtu = "solution.vtu";
     std::ofstream     out(directory + "/" + vtu);

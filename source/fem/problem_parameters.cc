@@ -112,6 +112,11 @@ namespace granulo::fem
     prm.declare_entry("Pressure floor", "0", Double(0.),
                       "Lower bound on P [Pa] (for free surfaces without "
                       "surcharge).");
+    prm.declare_entry("Free surface surcharge", "0.1", Double(0.),
+                      "2D with gravity and a free top surface: pressure "
+                      "added at the top, in units of phi rho_s g d [-] "
+                      "(0.1 is customary), so that P > 0 at the surface. "
+                      "Stated in summary.json.");
     prm.leave_subsection();
   }
 
@@ -122,6 +127,7 @@ namespace granulo::fem
     confining_pressure = prm.get_double("Confining pressure");
     gravity            = prm.get_double("Gravity");
     pressure_floor     = prm.get_double("Pressure floor");
+    surcharge          = prm.get_double("Free surface surcharge");
     prm.leave_subsection();
   }
 
@@ -144,6 +150,30 @@ namespace granulo::fem
                       "velocity is prescribed.");
     prm.declare_entry("Wall fluidity", "1", Double(),
                       "Prescribed wall fluidity g_w [1/s], > 0.");
+    prm.declare_entry("Bottom", "rough", Selection("rough|free"),
+                      "2D: rough (no-slip) bottom, or a traction-free "
+                      "bottom with zero fluidity flux.");
+    prm.declare_entry("Top surface", "free", Selection("free|plate"),
+                      "2D: free (traction-free) surface, or a rough "
+                      "confining plate under Loading/Confining pressure.");
+    prm.declare_entry("Bottom angular velocity", "0", Double(),
+                      "2D: angular velocity of the rough bottom [rad/s]; "
+                      "split bottom: of the inner disc r < R_s.");
+    prm.declare_entry("Outer bottom ring angular velocity", "0", Double(),
+                      "2D split bottom: angular velocity of the outer "
+                      "bottom ring r > R_s [rad/s].");
+    prm.declare_entry("Top plate angular velocity", "0", Double(),
+                      "2D, Top surface = plate: angular velocity of the "
+                      "top plate [rad/s].");
+    prm.declare_entry("Junction ramp width", "3", Double(0.),
+                      "2D: where two walls of different speeds meet (the "
+                      "split of a split-bottom cell; a rotating bottom or "
+                      "top plate at a cylinder), the speed of the bottom "
+                      "(top) changes from one to the other along a smooth "
+                      "ramp 3x^2 - 2x^3 of this width [grain diameters], "
+                      "centred on the split and ending at the cylinders; "
+                      "this removes the stress singularity of a "
+                      "discontinuous wall speed. 0: a jump.");
     prm.leave_subsection();
   }
 
@@ -159,6 +189,13 @@ namespace granulo::fem
                            FluidityCondition::prescribed :
                            FluidityCondition::zero_flux;
     wall_fluidity = prm.get_double("Wall fluidity");
+    rough_bottom  = prm.get("Bottom") == "rough";
+    top_plate     = prm.get("Top surface") == "plate";
+    bottom_angular_velocity     = prm.get_double("Bottom angular velocity");
+    outer_ring_angular_velocity =
+      prm.get_double("Outer bottom ring angular velocity");
+    top_plate_angular_velocity  = prm.get_double("Top plate angular velocity");
+    junction_ramp_width         = prm.get_double("Junction ramp width");
     prm.leave_subsection();
     require(fluidity_condition == FluidityCondition::zero_flux ||
               wall_fluidity > 0,
@@ -181,6 +218,9 @@ namespace granulo::fem
                       "gap (>= 1); cells grow geometrically from the inner "
                       "(annulus) or bottom (plane shear) wall, where the "
                       "shear band lies. 1: uniform.");
+    prm.declare_entry("Mesh grading along z", "1", Double(1., 1e6),
+                      "2D: ratio of the largest to the smallest cell along "
+                      "z (>= 1); cells grow from the bottom. 1: uniform.");
     prm.leave_subsection();
   }
 
@@ -193,6 +233,7 @@ namespace granulo::fem
     n_cells         = prm.get_integer("Number of cells");
     n_cells_along_z = prm.get_integer("Number of cells along z");
     mesh_grading    = prm.get_double("Mesh grading");
+    mesh_grading_z  = prm.get_double("Mesh grading along z");
     prm.leave_subsection();
   }
 
@@ -300,13 +341,20 @@ namespace granulo::fem
               geometry.type == Type::plane_shear,
             filename, "Geometry/Type",
             "split bottom and mesh file need Dimension = 2");
-    require(dimension == 1 || geometry.type == Type::annulus, filename,
-            "Geometry/Type",
-            "Dimension = 2 supports only the annulus in this version");
+    require(dimension == 1 || geometry.type != Type::plane_shear, filename,
+            "Geometry/Type", "plane shear needs Dimension = 1");
+    require(geometry.type != Type::mesh_file, filename, "Geometry/Type",
+            "mesh file is not available in this version");
+    if (dimension == 2)
+      require(geometry.height > 0, filename, "Geometry/Height",
+              "the fill height must be > 0");
+    const bool surcharged = dimension == 2 && !boundary.top_plate &&
+                            loading.gravity > 0 && loading.surcharge > 0;
     const double P_min =
       std::max(loading.confining_pressure, loading.pressure_floor);
-    require(P_min > 0, filename, "Loading/Confining pressure",
-            "the pressure must be positive somewhere: set Confining pressure "
-            "or Pressure floor > 0");
+    require(P_min > 0 || surcharged, filename, "Loading/Confining pressure",
+            "the pressure must be positive everywhere: set Confining pressure "
+            "or Pressure floor > 0 (or, with gravity and a free surface, "
+            "Free surface surcharge > 0)");
   }
 } // namespace granulo::fem

@@ -8,6 +8,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <fstream>
 #include <iomanip>
 #include <iostream>
@@ -46,8 +47,32 @@ namespace granulo::fem
                            dealii::ParameterHandler::OutputStyle::PRM);
       output_files::write_profile_csv(output.file("profile.csv"),
                                       solver.profile(), axisymmetric);
-      if (dim == 2)
-        solver.write_vtu(output.file(""));
+      if constexpr (dim == 2)
+        {
+          // radial profiles one grain above the bottom and at mid-height, at
+          // the radii of the top profile
+          const auto  &g   = p.geometry;
+          const auto   top = solver.profile();
+          const double z_bottom =
+            std::min(p.material.grain_diameter, 0.5 * g.height);
+          for (const auto &[name, z] :
+               std::vector<std::pair<std::string, double>>{
+                 {"profile_bottom.csv", z_bottom},
+                 {"profile_mid_height.csv", 0.5 * g.height}})
+            {
+              std::vector<PointValues> values;
+              for (const auto &v : top)
+                {
+                  const double r = std::clamp(v.coordinate, g.inner_radius,
+                                              g.outer_radius);
+                  values.push_back(
+                    solver.point_values(dealii::Point<2>(r, z)));
+                }
+              output_files::write_profile_csv(output.file(name), values,
+                                              axisymmetric);
+            }
+          solver.write_vtu(output.file(""));
+        }
       std::ofstream(output.file("summary.json")) << summary.dump(2) << '\n';
       output.commit();
 

@@ -128,8 +128,12 @@ namespace granulo::fem
           }
       }
     else
+      // 2D: a rejected prediction does not mean that the step is too long
+      // (the stress is not nearly frozen when A changes, as it is in 1D):
+      // Newton is run from the unpredicted state.
       report = continuation::solve_nonlocal(*problem, sp, params.rheology.A,
-                                            params.material.grain_diameter);
+                                            params.material.grain_diameter,
+                                            dim == 1);
     report.from_shooting        = shot && !fell_back;
     report.shooting_evaluations = evaluations;
     if (report.converged && physics->hit_jop_cap)

@@ -11,3 +11,9 @@ add_test(NAME cli.example_plane_shear_gravity
                  --set Output/Directory=${CMAKE_CURRENT_BINARY_DIR}/plane-shear)
 add_test(NAME cli.output_safety
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/output_safety.sh $<TARGET_FILE:granulo> ${PROJECT_SOURCE_DIR})
+add_test(NAME cli.example_thesis_cell
+         COMMAND $<TARGET_FILE:granulo> solve ${PROJECT_SOURCE_DIR}/prm/thesis-cell.prm
+                 --set Output/Directory=${CMAKE_CURRENT_BINARY_DIR}/thesis-cell)
+add_test(NAME cli.example_annulus_2d
+         COMMAND $<TARGET_FILE:granulo> solve ${PROJECT_SOURCE_DIR}/prm/annulus-2d.prm
+                 --set Output/Directory=${CMAKE_CURRENT_BINARY_DIR}/annulus-2d)

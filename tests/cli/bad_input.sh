@@ -37,5 +37,10 @@ expect_error "unreadable file" "missing.prm" solve missing.prm
 expect_error "unknown override" "Nope" solve "$base" --set "Geometry/Nope=1" --set Output/Directory=out
 expect_error "not converged" "did not reach" solve "$base" --set "Nonlinear solver/Maximum iterations=1" --set Output/Directory=out
 
-echo "$((8 - failures)) passed, $failures failed"
+expect_error "zero fill height" "Geometry/Height" solve "$src/prm/annulus-2d.prm" --set "Geometry/Height=0" --set Output/Directory=out
+expect_error "split radius outside" "Geometry/Split radius" solve "$src/prm/split-bottom.prm" --set "Geometry/Split radius=0.2" --set Output/Directory=out
+expect_error "split radius at the wall" "Geometry/Split radius" solve "$src/prm/split-bottom.prm" --set "Geometry/Split radius=0.065" --set Output/Directory=out
+expect_error "unknown top surface" "Top surface" solve "$src/prm/thesis-cell.prm" --set "Boundary conditions/Top surface=lid" --set Output/Directory=out
+
+echo "$((12 - failures)) passed, $failures failed"
 [ $failures -eq 0 ]

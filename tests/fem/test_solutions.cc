@@ -281,6 +281,8 @@ TEST(Solutions, TwoDimensionalAnnulusWithFreeEndsReducesToTheRadialProblem)
   overrides.push_back("Dimension=2");
   overrides.push_back("Geometry/Height=0.01");
   overrides.push_back("Discretization/Number of cells along z=2");
+  overrides.push_back("Boundary conditions/Bottom=free");
+  overrides.push_back("Boundary conditions/Top surface=free");
   auto p2 = read_prm("prm/couette-1d-nonlocal.prm", overrides);
 
   SteadySolver<1> radial(p1);
@@ -295,6 +297,21 @@ TEST(Solutions, TwoDimensionalAnnulusWithFreeEndsReducesToTheRadialProblem)
   EXPECT_NEAR(torque_2d / torque_1d, 1., 1e-8);
   EXPECT_NEAR(meridional.wall_loads()["outer"] / meridional.wall_loads()["inner"],
               -1., 1e-8);
+  // the top profile against the radial one at the same points: 1e-6
+  // relative in v_theta wherever v_theta / v_wall >= 1e-8
+  const auto top = meridional.profile(), line = radial.profile();
+  ASSERT_EQ(top.size(), line.size());
+  const double v_wall = 0.06; // inner wall 1 rad/s at R_in
+  unsigned int compared = 0;
+  for (std::size_t i = 0; i < top.size(); ++i)
+    if (std::abs(line[i].velocity) / v_wall >= 1e-8)
+      {
+        EXPECT_NEAR(top[i].coordinate, line[i].coordinate, 1e-14);
+        EXPECT_NEAR(top[i].velocity / line[i].velocity, 1., 1e-6)
+          << "r = " << line[i].coordinate;
+        ++compared;
+      }
+  EXPECT_GT(compared, 50u);
   for (const double r : {0.0605, 0.063, 0.07, 0.09})
     for (const double z : {0.001, 0.005, 0.0099})
       {

@@ -14,12 +14,14 @@ namespace granulo::fem
     /// Non-local model: continuation in the non-local amplitude (from
     /// 0.08 gap/d down to @p A_target) and in the wall speeds (from a mean
     /// inertial number in [1e-3, 3e-3]), with the fluidity predictor at
-    /// every stage; see the .cc. @p solver: tolerance and iteration budget
+    /// every stage; a step mainly in A whose prediction raises the residual is
+    /// shortened at once if @p shorten_on_rejection; see the .cc. @p solver: tolerance and iteration budget
     /// of all stages together.
     SolveReport solve_nonlocal(NonlinearProblem                &problem,
                                const NonlinearSolverParameters &solver,
                                double                           A_target,
-                               double                           grain_diameter);
+                               double                           grain_diameter,
+                               bool shorten_on_rejection = true);
 
     /// Local model: continuation in the yield-stress regularisation I_reg
     /// from 1e-2 down to @p target by factors of 10.

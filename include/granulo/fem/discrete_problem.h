@@ -103,6 +103,10 @@ namespace granulo::fem
     VectorType                         &residual_vector() { return residual; }
 
   private:
+    /// 2D initial guess: omega of a fluid of viscosity P/g at uniform g,
+    /// g = g_loc at the mean shear rate of that flow.
+    void newtonian_initial_guess();
+
     ProblemParameters  &params;
     const Physics<dim> &physics;
     const Scene<dim>   &scene;

@@ -61,6 +61,11 @@ namespace granulo::fem
     /// P = max(P_top + phi rho_s g (H - z), P_floor) with gravity along the
     /// last coordinate (2D, 1D cartesian); P_top in 1D radial scenes.
     double pressure(const dealii::Point<dim> &p) const;
+    /// P_top: the confining pressure, plus on a free surface under gravity
+    /// (2D) the surcharge Free surface surcharge x phi rho_s g d.
+    double top_pressure() const;
+    /// The free-surface surcharge [Pa] (0 where it does not apply).
+    double surcharge() const;
 
     bool nonlocal() const;
 

@@ -20,7 +20,8 @@ namespace granulo::fem
 
   /// Subsection "Geometry". Boundary ids: 1D annulus 0 = inner wall,
   /// 1 = outer wall; 1D plane shear 0 = bottom, 1 = top; 2D annulus
-  /// 0 = inner, 1 = outer, 2 = bottom, 3 = top.
+  /// 0 = inner, 1 = outer, 2 = bottom, 3 = top; 2D split bottom the same
+  /// with 2 = inner bottom disc (r < R_s), 4 = outer bottom ring.
   struct GeometryParameters
   {
     enum class Type
@@ -54,13 +55,17 @@ namespace granulo::fem
                           const std::string        &filename);
   };
 
-  /// Subsection "Loading": P = max(P_conf + phi rho_s g (H - y), P_floor)
-  /// in planar scenes with gravity, P = P_conf in 1D radial scenes.
+  /// Subsection "Loading": P = max(P_top + phi rho_s g (H - y), P_floor)
+  /// in planar and 2D scenes with gravity, P = P_conf in 1D radial scenes;
+  /// P_top = P_conf, plus the surcharge on a free surface (2D) under
+  /// gravity.
   struct LoadingParameters
   {
     double confining_pressure = 1e4;
     double gravity            = 0.;
     double pressure_floor     = 0.;
+    /// Free-surface surcharge in units of phi rho_s g d.
+    double surcharge          = 0.1;
 
     static void declare_parameters(dealii::ParameterHandler &prm);
     void parse_parameters(dealii::ParameterHandler &prm,
@@ -81,6 +86,16 @@ namespace granulo::fem
     };
     FluidityCondition fluidity_condition = FluidityCondition::zero_flux;
     double            wall_fluidity      = 1.;
+    /// 2D: rough (no-slip) bottom or a traction-free one.
+    bool   rough_bottom = true;
+    /// 2D: confining top plate (rough) or free surface.
+    bool   top_plate = false;
+    double bottom_angular_velocity     = 0.;
+    double outer_ring_angular_velocity = 0.;
+    double top_plate_angular_velocity  = 0.;
+    /// Width of the smooth ramp between walls of different speed [grain
+    /// diameters].
+    double junction_ramp_width = 3.;
 
     static void declare_parameters(dealii::ParameterHandler &prm);
     void parse_parameters(dealii::ParameterHandler &prm,
@@ -94,6 +109,7 @@ namespace granulo::fem
     unsigned int n_cells         = 120;
     unsigned int n_cells_along_z = 8;
     double       mesh_grading    = 1.;
+    double       mesh_grading_z  = 1.;
 
     static void declare_parameters(dealii::ParameterHandler &prm);
     void parse_parameters(dealii::ParameterHandler &prm,

@@ -42,6 +42,16 @@ namespace granulo::fem
     /// axisymmetric, v_x [m/s] cartesian).
     virtual double prescribed_velocity(unsigned int boundary_id) const = 0;
 
+    /// Speed of wall @p boundary_id at @p p: the prescribed one, except
+    /// along the junction ramps (see Boundary conditions/Junction ramp
+    /// width).
+    virtual double wall_speed(const unsigned int        boundary_id,
+                              const dealii::Point<dim> &p) const
+    {
+      (void)p;
+      return prescribed_velocity(boundary_id);
+    }
+
     /// The wall far from the shear band whose speed is subtracted from the
     /// unknown, so that creeping tails tend to 0 and keep relative accuracy.
     virtual unsigned int reference_wall() const = 0;
@@ -62,6 +72,41 @@ namespace granulo::fem
     virtual unsigned int profile_boundary() const { return 3; }
 
   protected:
+    /// Ramp width [m].
+    double ramp_width() const
+    {
+      return params.boundary.junction_ramp_width *
+             params.material.grain_diameter;
+    }
+    /// 3x^2 - 2x^3 on [0, 1], 0 below, 1 above.
+    static double smooth_step(const double x)
+    {
+      if (x <= 0)
+        return 0.;
+      if (x >= 1)
+        return 1.;
+      return x * x * (3. - 2. * x);
+    }
+    /// Speed @p plate of a bottom or top plate at radius @p r, blended
+    /// into the inner and outer cylinders' speeds over the ramp width next
+    /// to each cylinder.
+    double plate_speed_next_to_cylinders(const double r, double plate) const
+    {
+      const double w  = ramp_width();
+      const auto  &g  = params.geometry;
+      const auto  &bc = params.boundary;
+      if (w > 0)
+        {
+          plate = bc.inner_wall_angular_velocity +
+                  (plate - bc.inner_wall_angular_velocity) *
+                    smooth_step((r - g.inner_radius) / w);
+          plate = bc.outer_wall_angular_velocity +
+                  (plate - bc.outer_wall_angular_velocity) *
+                    smooth_step((g.outer_radius - r) / w);
+        }
+      return plate;
+    }
+
     const ProblemParameters &params;
   };
 

@@ -15,7 +15,8 @@ namespace granulo::fem::continuation
   SolveReport solve_nonlocal(NonlinearProblem                &problem,
                              const NonlinearSolverParameters &solver,
                              const double                     A_target,
-                             const double                     grain_diameter)
+                             const double                     grain_diameter,
+                             const bool                       shorten_on_rejection)
   {
     // Continuation along a path t in [0, 1] that starts from an easy
     // problem and ends at the requested one, both geometrically in t:
@@ -93,7 +94,8 @@ namespace granulo::fem::continuation
         const bool amplitude_step =
           std::abs(std::log(problem.amplitude() / A_before)) >
           std::abs(std::log(problem.speed_factor() / speed_before));
-        const bool skip_stage = prediction_rejected && amplitude_step &&
+        const bool skip_stage = shorten_on_rejection && prediction_rejected &&
+                                amplitude_step &&
                                 unpredicted_norm > 100 * tolerance;
         // Maximum iterations bounds the Newton iterations of all stages.
         const unsigned int remaining =

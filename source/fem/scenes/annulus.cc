@@ -1,6 +1,8 @@
 // Annular cell between an inner and an outer cylinder. 1D: the radial gap
 // R_in <= r <= R_out; 2D: the meridional (r, z) rectangle with bottom z = 0
-// and top z = H. Boundary ids: 0 inner, 1 outer, 2 bottom, 3 top.
+// and top z = H. Boundary ids: 0 inner, 1 outer, 2 bottom, 3 top. In 2D
+// the bottom is a rough wall (or traction free) and the top a free surface
+// or a rough plate; each wall has its own angular velocity.
 
 #include <deal.II/grid/grid_generator.h>
 #include <deal.II/grid/tria.h>
@@ -38,22 +40,44 @@ namespace granulo::fem
         else
           GridGenerator::subdivided_hyper_rectangle(
             triangulation,
-            {steps, std::vector<double>(d.n_cells_along_z,
-                                        g.height / d.n_cells_along_z)},
+            {steps, graded_steps(0., g.height, d.n_cells_along_z,
+                                 d.mesh_grading_z)},
             Point<dim>(g.inner_radius, 0.),
             Point<dim>(g.outer_radius, g.height), true);
       }
 
       std::vector<std::pair<std::string, unsigned int>> walls() const override
       {
-        return {{"inner", 0}, {"outer", 1}};
+        std::vector<std::pair<std::string, unsigned int>> w = {{"inner", 0},
+                                                               {"outer", 1}};
+        if (dim == 2 && params.boundary.rough_bottom)
+          w.emplace_back("bottom", 2);
+        if (dim == 2 && params.boundary.top_plate)
+          w.emplace_back("top", 3);
+        return w;
       }
 
       double prescribed_velocity(const unsigned int id) const override
       {
         const auto &bc = params.boundary;
-        return id == 0 ? bc.inner_wall_angular_velocity :
-                         bc.outer_wall_angular_velocity;
+        switch (id)
+          {
+            case 0:
+              return bc.inner_wall_angular_velocity;
+            case 1:
+              return bc.outer_wall_angular_velocity;
+            case 2:
+              return bc.bottom_angular_velocity;
+            default:
+              return bc.top_plate_angular_velocity;
+          }
+      }
+
+      double wall_speed(const unsigned int id, const Point<dim> &p) const override
+      {
+        if (id < 2)
+          return prescribed_velocity(id);
+        return this->plate_speed_next_to_cylinders(p[0], prescribed_velocity(id));
       }
 
       unsigned int reference_wall() const override { return 1; }

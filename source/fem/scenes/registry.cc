@@ -12,6 +12,8 @@ namespace granulo::fem
   std::unique_ptr<Scene<dim>> make_annulus(const ProblemParameters &);
   template <int dim>
   std::unique_ptr<Scene<dim>> make_plane_shear(const ProblemParameters &);
+  template <int dim>
+  std::unique_ptr<Scene<dim>> make_split_bottom(const ProblemParameters &);
 
   template <int dim>
   std::unique_ptr<Scene<dim>> make_scene(const ProblemParameters &p)
@@ -23,6 +25,8 @@ namespace granulo::fem
           return make_annulus<dim>(p);
         case Type::plane_shear:
           return make_plane_shear<dim>(p);
+        case Type::split_bottom:
+          return make_split_bottom<dim>(p);
         default:
           throw std::logic_error("Geometry/Type: scene not available");
       }
