@@ -17,3 +17,7 @@ add_test(NAME cli.example_thesis_cell
 add_test(NAME cli.example_annulus_2d
          COMMAND $<TARGET_FILE:granulo> solve ${PROJECT_SOURCE_DIR}/prm/annulus-2d.prm
                  --set Output/Directory=${CMAKE_CURRENT_BINARY_DIR}/annulus-2d)
+add_test(NAME cli.executables
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/executables.sh $<TARGET_FILE:granulo> ${PROJECT_SOURCE_DIR})
+add_test(NAME cli.dem_sweep
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/dem_sweep.sh $<TARGET_FILE:granulo> ${PROJECT_SOURCE_DIR})
