@@ -9,10 +9,10 @@ if(TARGET granulo_dem)
 endif()
 set_target_properties(granulo PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 
-# granulo-fem: the finite-element commands (deal.II), started by granulo
+# granulo-fem: the finite-element commands (deal.II; solve, fit, compare), started by granulo
 # from ../libexec/ relative to its own folder.
 add_executable(granulo-fem fem_main.cc)
 granulo_setup_target(granulo-fem)
-target_link_libraries(granulo-fem granulo_fem granulo_core_dealii granulo_core)
+target_link_libraries(granulo-fem granulo_fit granulo_fem granulo_core_dealii granulo_core)
 set_target_properties(granulo-fem PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/libexec)
 add_dependencies(granulo granulo-fem)
