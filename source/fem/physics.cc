@@ -1,3 +1,4 @@
+#include <deal.II/base/function.h>
 #include <deal.II/base/quadrature_lib.h>
 
 #include <deal.II/dofs/dof_handler.h>
@@ -204,6 +205,9 @@ namespace granulo::fem
                     const Tensor<1, dim> grad_w = fe_values[omega].gradient(i, q);
                     const double         flux_w = grad_omega[q] * grad_w;
                     cell_rhs(i) += viscosity * flux_w * dV;
+                    if (forcing)
+                      cell_rhs(i) -= forcing->value(x, omega_component) *
+                                     fe_values[omega].value(i, q) * dV;
                     if (matrix)
                       for (unsigned int j = 0; j < dofs_per_cell; ++j)
                         {
@@ -225,6 +229,8 @@ namespace granulo::fem
                     const double         flux_psi = grad_h[q] * grad_psi;
                     cell_rhs(i) +=
                       (g * flux_psi + (g - G.value) * K.value * psi) * dV;
+                    if (forcing)
+                      cell_rhs(i) -= forcing->value(x, h_component) * psi * dV;
                     if (matrix)
                       for (unsigned int j = 0; j < dofs_per_cell; ++j)
                         {

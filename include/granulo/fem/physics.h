@@ -14,6 +14,8 @@ namespace dealii
   class FiniteElement;
   template <typename number>
   class AffineConstraints;
+  template <int dim, typename number>
+  class Function;
 } // namespace dealii
 
 namespace granulo::fem
@@ -92,6 +94,10 @@ namespace granulo::fem
 
     /// Whether the last assembly met the Jop cap just below mu_2.
     mutable bool hit_jop_cap = false;
+
+    /// Non-local model: body sources (f_omega, f_h) subtracted from the
+    /// residual as int f_c phi dV (manufactured solutions); none if null.
+    const dealii::Function<dim, double> *forcing = nullptr;
 
   private:
     const ProblemParameters &params;
