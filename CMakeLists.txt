@@ -81,10 +81,11 @@ if(GRANULO_ORDER_STARTUP_LIBRARIES AND UNIX AND NOT APPLE)
   message(STATUS "granulo: ${_n} shared libraries listed first for start-up")
 endif()
 
-# Library dependency order: core <- core_dealii <- fem, core <- dem;
-# app: granulo (core, dem; no deal.II) and granulo-fem (fem).
+# Library dependency order: core <- core_dealii <- fem <- fit, core <- dem;
+# app: granulo (core, dem; no deal.II) and granulo-fem (fem, fit).
 add_subdirectory(source/core)
 add_subdirectory(source/fem)
+add_subdirectory(source/fit)
 if(EXISTS ${PROJECT_SOURCE_DIR}/source/dem/CMakeLists.txt)
   add_subdirectory(source/dem)
 endif()
