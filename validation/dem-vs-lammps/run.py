@@ -36,6 +36,8 @@ ap.add_argument("--jobs", type=int, default=2, help="concurrent one-core runs")
 ap.add_argument("--work", default=None, help="keep the runs in this folder")
 ap.add_argument("--pairs", default="hooke-history", choices=["hooke-history", "granular-no-tension"],
                 help="LAMMPS contact law (pairs-*.lmp)")
+ap.add_argument("--reuse-lammps", action="store_true",
+                help="keep the LAMMPS runs already in --work (rerun granulo only)")
 ap.add_argument("--granulo-strain", type=float, default=None,
                 help="strain units of the granulo runs (default: --strain)")
 ap.add_argument("--granulo-average-from", type=float, default=None,
@@ -126,7 +128,8 @@ def lammps_command(phi):
     nshear = 100 * int(args.strain / rate / dt / 100)
     folder = os.path.join(work, "lammps-%s-%g" % (args.pairs, phi))
     os.makedirs(folder, exist_ok=True)
-    write_packing(os.path.join(folder, "packing.data"), Ly0, seed=4242)
+    if not args.reuse_lammps:
+        write_packing(os.path.join(folder, "packing.data"), Ly0, seed=4242)
     var = dict(pairs=os.path.join(here, "pairs-%s.lmp" % args.pairs), Ly=Ly, rate=rate,
                nprofile=int((1 - args.average_from) * nshear / 100),
                gn11=damping_rate(mS, mS), gn12=damping_rate(mS, mL), gn22=damping_rate(mL, mL),
@@ -205,7 +208,10 @@ def run_all(jobs):
 
 t0 = time.time()
 lcmds = [lammps_command(phi) for phi in phis]
-ltimes = run_all([(c, f) for c, f, _ in lcmds])
+if args.reuse_lammps:
+    ltimes = [float("nan")] * len(lcmds)
+else:
+    ltimes = run_all([(c, f) for c, f, _ in lcmds])
 lammps = [lammps_result(phi, f, r) for phi, (c, f, r) in zip(phis, lcmds)]
 gcmds = [granulo_command(phi, l) for phi, l in zip(phis, lammps)]
 gtimes = run_all([(c, work) for c, _ in gcmds])
@@ -217,7 +223,8 @@ for l, g, lt, gt in zip(lammps, granulo, ltimes, gtimes):
     rows += [l, g]
 fields = ["code", "phi_set", "phi", "phi_err", "gamma_dot", "P", "P_err", "mu", "mu_err", "I", "I_err",
           "N2_over_P", "sigma_yy", "bin_rate_min", "bin_rate_max", "wall_s"]
-with open(os.path.join(here, "results-%s.csv" % args.pairs), "w", newline="") as f:
+with open(os.path.join(here, "results-%s%s.csv" % (args.pairs, "-granulo-rerun" if args.reuse_lammps else "")),
+          "w", newline="") as f:
     w = csv.DictWriter(f, fieldnames=fields, lineterminator="\n")
     w.writeheader()
     for r in rows:
