@@ -39,15 +39,16 @@ expect_error "unreadable file" "missing.prm" solve missing.prm
 expect_error "unknown override" "Nope" solve "$base" --set "Geometry/Nope=1" --set Output/Directory=out
 expect_error "not converged" "did not reach" solve "$base" --set "Nonlinear solver/Maximum iterations=1" --set Output/Directory=out
 
+expect_error "zero fill height" "Geometry/Height" solve "$src/prm/annulus-2d.prm" --set "Geometry/Height=0" --set Output/Directory=out
+expect_error "split radius outside" "Geometry/Split radius" solve "$src/prm/split-bottom.prm" --set "Geometry/Split radius=0.2" --set Output/Directory=out
+expect_error "split radius at the wall" "Geometry/Split radius" solve "$src/prm/split-bottom.prm" --set "Geometry/Split radius=0.065" --set Output/Directory=out
+expect_error "unknown top surface" "Top surface" solve "$src/prm/thesis-cell.prm" --set "Boundary conditions/Top surface=lid" --set Output/Directory=out
 
 # Inputs valid one by one but not together (issue 11, part 2).
 expect_error "d larger than the gap" "Material/Grain diameter: d = 0.1 m does not fit in the gap" \
   solve "$base" --set "Material/Grain diameter=0.1" --set Output/Directory=out
 expect_error "d larger than the height" "does not fit in the height" \
   solve "$src/prm/plane-shear-gravity.prm" --set "Material/Grain diameter=0.05" --set Output/Directory=out
-expect_error "split radius outside the cell" "Geometry/Split radius" \
-  solve "$base" --set Dimension=2 --set "Geometry/Type=split bottom" --set "Geometry/Split radius=0.2" \
-  --set Output/Directory=out
 expect_error "Jop: wall speed beyond mu_2" "Inner wall angular velocity: the wall speeds shear" \
   solve "$base" --set "Rheology/Local law=jop" --set "Boundary conditions/Inner wall angular velocity=1e9" \
   --set Output/Directory=out

@@ -14,6 +14,8 @@ namespace dealii
   class FiniteElement;
   template <typename number>
   class AffineConstraints;
+  template <int dim, typename number>
+  class Function;
 } // namespace dealii
 
 namespace granulo::fem
@@ -61,6 +63,11 @@ namespace granulo::fem
     /// P = max(P_top + phi rho_s g (H - z), P_floor) with gravity along the
     /// last coordinate (2D, 1D cartesian); P_top in 1D radial scenes.
     double pressure(const dealii::Point<dim> &p) const;
+    /// P_top: the confining pressure, plus on a free surface under gravity
+    /// (2D) the surcharge Free surface surcharge x phi rho_s g d.
+    double top_pressure() const;
+    /// The free-surface surcharge [Pa] (0 where it does not apply).
+    double surcharge() const;
 
     bool nonlocal() const;
 
@@ -87,6 +94,10 @@ namespace granulo::fem
 
     /// Whether the last assembly met the Jop cap just below mu_2.
     mutable bool hit_jop_cap = false;
+
+    /// Non-local model: body sources (f_omega, f_h) subtracted from the
+    /// residual as int f_c phi dV (manufactured solutions); none if null.
+    const dealii::Function<dim, double> *forcing = nullptr;
 
   private:
     const ProblemParameters &params;
