@@ -175,6 +175,11 @@ namespace granulo::dem
     prm.declare_entry("Snapshot interval", "0", Integer(0), "Steps between VTP particle snapshots (0: none).");
     prm.declare_entry("Number of bins", "10", Integer(1), "Bins of profile.csv along y or r (>= 1).");
     prm.declare_entry("Number of blocks", "10", Integer(1), "Blocks of the steady window for error bars (>= 1).");
+    prm.declare_entry("Window", "steady", Selection("steady|fixed"),
+                      "steady: the averaging window starts where phi, P and mu stop drifting "
+                      "(see Averaging start); fixed: it is the whole measured run from "
+                      "Averaging start on (for transients such as early-time segregation; "
+                      "summary.json still reports the drift test of that window).");
     prm.declare_entry("Averaging start", "0.5", Double(0, 1),
                       "Earliest start of the averaging window, as a fraction of the measured run "
                       "(after the preparation), in [0,1]. The window then starts where phi, P "
@@ -305,6 +310,7 @@ namespace granulo::dem
     p.n_bins               = prm.get_integer("Number of bins");
     p.n_blocks             = prm.get_integer("Number of blocks");
     p.averaging_start      = prm.get_double("Averaging start");
+    p.steady_window        = prm.get("Window") == "steady";
     p.progress_interval    = prm.get_double("Progress interval");
     prm.leave_subsection();
 

@@ -432,7 +432,8 @@ namespace granulo::dem
     // phi, P and mu no longer drift (at least a quarter of it, and at least
     // one segment per block).
     const WindowChoice window = choose_steady_window(
-      profile, std::min(n_segments, std::max(prm.n_blocks, (n_segments + 3) / 4)));
+      profile, prm.steady_window ? std::min(n_segments, std::max(prm.n_blocks, (n_segments + 3) / 4)) :
+                                   n_segments);
     // First sample of the window (segment window.first starts at sample
     // ceil(first * n_samples / n_segments)); each sample stands for one
     // interval.
@@ -498,6 +499,7 @@ namespace granulo::dem
       };
       auto &w = j["window"];
       w["from_step"] = window_start;
+      w["mode"]      = prm.steady_window ? "steady" : "fixed";
       w["tested"]    = window.tested;
       w["steady"]    = window.tested ? nlohmann::json(window.steady) : nlohmann::json();
       w["criterion"] =

@@ -90,6 +90,9 @@ namespace granulo::dem
     unsigned int  snapshot_interval = 0;
     unsigned int  n_bins = 10, n_blocks = 10;
     double        averaging_start = 0.5;
+    /// Choose the window start by the steadiness test (else: the whole
+    /// sampled part from averaging_start, e.g. for early-time transients).
+    bool          steady_window = true;
     double        progress_interval = 10; // seconds of wall time
 
     // Checkpoints
