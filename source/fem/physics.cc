@@ -1,3 +1,4 @@
+#include <deal.II/base/function.h>
 #include <deal.II/base/quadrature_lib.h>
 
 #include <deal.II/dofs/dof_handler.h>
@@ -44,11 +45,28 @@ namespace granulo::fem
   }
 
   template <int dim>
+  double Physics<dim>::surcharge() const
+  {
+    const auto &L = params.loading;
+    if (dim == 2 && !params.boundary.top_plate && L.gravity > 0)
+      return L.surcharge * params.material.solid_fraction *
+             params.material.grain_density * L.gravity *
+             params.material.grain_diameter;
+    return 0.;
+  }
+
+  template <int dim>
+  double Physics<dim>::top_pressure() const
+  {
+    return params.loading.confining_pressure + surcharge();
+  }
+
+  template <int dim>
   double Physics<dim>::pressure(const Point<dim> &p) const
   {
     const auto  &L = params.loading;
     const double H = params.geometry.height;
-    double       P = L.confining_pressure;
+    double       P = top_pressure();
     const bool   vertical_axis =
       params.coordinate_system == CoordinateSystem::cartesian || dim == 2;
     if (L.gravity > 0 && vertical_axis)
@@ -187,6 +205,9 @@ namespace granulo::fem
                     const Tensor<1, dim> grad_w = fe_values[omega].gradient(i, q);
                     const double         flux_w = grad_omega[q] * grad_w;
                     cell_rhs(i) += viscosity * flux_w * dV;
+                    if (forcing)
+                      cell_rhs(i) -= forcing->value(x, omega_component) *
+                                     fe_values[omega].value(i, q) * dV;
                     if (matrix)
                       for (unsigned int j = 0; j < dofs_per_cell; ++j)
                         {
@@ -208,6 +229,8 @@ namespace granulo::fem
                     const double         flux_psi = grad_h[q] * grad_psi;
                     cell_rhs(i) +=
                       (g * flux_psi + (g - G.value) * K.value * psi) * dV;
+                    if (forcing)
+                      cell_rhs(i) -= forcing->value(x, h_component) * psi * dV;
                     if (matrix)
                       for (unsigned int j = 0; j < dofs_per_cell; ++j)
                         {
