@@ -107,6 +107,18 @@ namespace granulo::fem
       return plate;
     }
 
+    /// The gap of an annular cell: along r from the inner (wall 0) to the
+    /// outer cylinder (wall 1), centred at mid-gap and, in 2D, mid-height.
+    Gap radial_gap() const
+    {
+      const auto        &g = params.geometry;
+      dealii::Point<dim> centre;
+      centre[0] = 0.5 * (g.inner_radius + g.outer_radius);
+      if (dim == 2)
+        centre[1] = 0.5 * g.height;
+      return {0, g.inner_radius, g.outer_radius, 0, 1, centre};
+    }
+
     const ProblemParameters &params;
   };
 

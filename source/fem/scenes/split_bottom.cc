@@ -114,15 +114,7 @@ namespace granulo::fem
       // The inner cylinder: at rest in the Fenistein - van Hecke cell.
       unsigned int reference_wall() const override { return 0; }
 
-      typename Scene<dim>::Gap gap() const override
-      {
-        const auto &g = params.geometry;
-        Point<dim>  centre;
-        centre[0] = 0.5 * (g.inner_radius + g.outer_radius);
-        if (dim == 2)
-          centre[1] = 0.5 * g.height;
-        return {0, g.inner_radius, g.outer_radius, 0, 1, centre};
-      }
+      typename Scene<dim>::Gap gap() const override { return this->radial_gap(); }
     };
   } // namespace
 
