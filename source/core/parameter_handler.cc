@@ -297,6 +297,26 @@ namespace granulo::core
     it->second.folder = "";
   }
 
+  namespace
+  {
+    void restore_section_defaults(ParameterHandler::Section &section)
+    {
+      for (auto &[name, e] : section.entries)
+        {
+          e.value = e.default_value;
+          e.folder.clear();
+        }
+      for (auto &[name, sub] : section.subsections)
+        restore_section_defaults(*sub);
+    }
+  } // namespace
+
+  void ParameterHandler::restore_defaults()
+  {
+    restore_section_defaults(root);
+    path.clear();
+  }
+
   void ParameterHandler::parse_input(const std::string &filename)
   {
     std::ifstream in(filename);

@@ -154,6 +154,16 @@ namespace granulo::core
       {
         for (std::size_t i = 0; i + 1 < parts.size(); ++i)
           {
+            // deal.II's enter_subsection creates a missing subsection,
+            // which would stay in the handler after the refusal (found by
+            // fuzz_set_override: a later print_parameters then failed).
+            if (!prm.subsection_path_exists({parts[i]}))
+              {
+                for (; depth > 0; --depth)
+                  prm.leave_subsection();
+                throw InputError("--set " + override_text + ": no subsection '" + parts[i] +
+                                 "'" + (i > 0 ? " in '" + parts[i - 1] + "'" : std::string()));
+              }
             prm.enter_subsection(parts[i]);
             ++depth;
           }

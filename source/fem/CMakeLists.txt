@@ -17,6 +17,7 @@ add_library(granulo_fem STATIC
   scenes/annulus.cc
   scenes/plane_shear.cc
   scenes/split_bottom.cc
+  scenes/mesh_file.cc
   postprocessing.cc
   output_files.cc
   steady_solver.cc

@@ -395,6 +395,7 @@ namespace granulo::fem
     Rheology::declare_parameters(prm);
     DiscretizationParameters::declare_parameters(prm);
     NonlinearSolverParameters::declare_parameters(prm);
+    MeshFileParameters::declare_parameters(prm);
     prm.enter_subsection("Output");
     prm.declare_entry("Directory", "output", dealii::Patterns::DirectoryName(),
                       "Directory for parameters.prm, profile.csv, "
@@ -417,6 +418,7 @@ namespace granulo::fem
     rheology.parse_parameters(prm, filename);
     discretization.parse_parameters(prm, filename);
     solver.parse_parameters(prm, filename);
+    mesh_boundaries.parse_parameters(prm, filename);
     prm.enter_subsection("Output");
     output_directory = prm.get("Directory");
     prm.leave_subsection();
@@ -438,8 +440,13 @@ namespace granulo::fem
             "split bottom and mesh file need Dimension = 2");
     require(dimension == 1 || geometry.type != Type::plane_shear, filename,
             "Geometry/Type", "plane shear needs Dimension = 1");
-    require(geometry.type != Type::mesh_file, filename, "Geometry/Type",
-            "mesh file is not available in this version");
+    if (geometry.type == Type::mesh_file)
+      {
+        require(coordinate_system == CoordinateSystem::axisymmetric, filename,
+                "Coordinate system", "Geometry/Type = mesh file needs axisymmetric");
+        // the extent and the walls come from the mesh
+        complete_from_mesh_file(*this, filename);
+      }
     if (dimension == 2)
       require(geometry.height > 0, filename, "Geometry/Height",
               "the fill height must be > 0");

@@ -1,3 +1,4 @@
+#include <deal.II/base/exceptions.h>
 #include <deal.II/base/parameter_handler.h>
 
 #include <granulo/core/input_error.h>
@@ -68,8 +69,15 @@ namespace granulo::fem
                 {
                   const double r = std::clamp(v.coordinate, g.inner_radius,
                                               g.outer_radius);
-                  values.push_back(
-                    solver.point_values(dealii::Point<2>(r, z)));
+                  // a cell read from a mesh file need not hold every
+                  // radius at this height: such points are left out
+                  try
+                    {
+                      values.push_back(
+                        solver.point_values(dealii::Point<2>(r, z)));
+                    }
+                  catch (const dealii::ExceptionBase &)
+                    {}
                 }
               output_files::write_profile_csv(output.file(name), values,
                                               axisymmetric);

@@ -36,3 +36,8 @@ add_test(NAME cli.dem_sweep
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/dem_sweep.sh $<TARGET_FILE:granulo> ${PROJECT_SOURCE_DIR})
 add_test(NAME cli.fit_outputs
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/fit_outputs.sh $<TARGET_FILE:granulo> ${PROJECT_SOURCE_DIR})
+add_test(NAME cli.mesh_file_bad_input
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/mesh_file_bad_input.sh $<TARGET_FILE:granulo> ${PROJECT_SOURCE_DIR})
+add_test(NAME cli.example_mesh_file_annulus
+         COMMAND $<TARGET_FILE:granulo> solve ${PROJECT_SOURCE_DIR}/prm/mesh-file-annulus.prm
+                 --set Output/Directory=${CMAKE_CURRENT_BINARY_DIR}/mesh-file-annulus)

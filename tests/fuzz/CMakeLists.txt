@@ -12,7 +12,8 @@ set(_src ${PROJECT_SOURCE_DIR}/source)
 set(_lammps_sources ${_src}/dem/lammps_io.cc ${_src}/dem/particles.cc ${_src}/core/input_error.cc)
 set(_parameter_sources ${_src}/core/input_error.cc ${_src}/core/command.cc
     ${_src}/core/parameter_handler.cc ${_src}/core/parameter_io.cc ${_src}/core/output_directory.cc
-    ${_src}/fem/problem_parameters.cc ${_src}/fem/rheology.cc ${_src}/dem/parameters.cc)
+    ${_src}/fem/problem_parameters.cc ${_src}/fem/rheology.cc ${_src}/fem/scenes/mesh_file.cc
+    ${_src}/dem/parameters.cc)
 set(_sources_lammps_data ${_lammps_sources})
 set(_sources_lammps_dump ${_lammps_sources})
 set(_sources_parameter_file ${_parameter_sources})
@@ -46,4 +47,8 @@ foreach(name IN LISTS _fuzzers)
   else()
     add_test(NAME fuzz.${name} COMMAND fuzz_${name} ${_inputs})
   endif()
+  # The parameter harnesses reuse one declared handler per process; the
+  # replay also reads every input with a fresh one and requires the same
+  # outcome (reusable_parameters.h), so no state leaks between inputs.
+  set_tests_properties(fuzz.${name} PROPERTIES ENVIRONMENT GRANULO_FUZZ_CHECK_RESET=1)
 endforeach()

@@ -2,7 +2,10 @@
 // (core::apply_override), one override per input line, on the entries of
 // `granulo solve` (first byte even) or `granulo dem` (odd), followed by the
 // parsing of the result. Any input must either be accepted or refused with
-// core::InputError.
+// core::InputError. The handlers are declared once per process
+// (reusable_parameters.h).
+
+#include "reusable_parameters.h"
 
 #include <deal.II/base/parameter_handler.h>
 
@@ -21,29 +24,22 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t *data, std::size_t size
 {
   if (size == 0)
     return 0;
-  const bool               dem = data[0] & 1;
-  std::istringstream       lines(std::string(reinterpret_cast<const char *>(data) + 1, size - 1));
-  try
-    {
-      if (dem)
-        {
-          granulo::core::ParameterHandler prm;
-          granulo::dem::declare_parameters(prm);
-          for (std::string line; std::getline(lines, line);)
-            prm.apply_override(line);
-          granulo::dem::parse_parameters(prm, "fuzz.prm");
-        }
-      else
-        {
-          dealii::ParameterHandler prm;
-          granulo::fem::ProblemParameters::declare_parameters(prm);
-          for (std::string line; std::getline(lines, line);)
-            granulo::core::apply_override(prm, line);
-          granulo::fem::ProblemParameters p;
-          p.parse_parameters(prm, "fuzz.prm");
-        }
-    }
-  catch (const granulo::core::InputError &)
-    {}
+  const bool        dem = data[0] & 1;
+  const std::string text(reinterpret_cast<const char *>(data) + 1, size - 1);
+  if (dem)
+    granulo::fuzz::read_dem([&](granulo::core::ParameterHandler &prm) {
+      std::istringstream lines(text);
+      for (std::string line; std::getline(lines, line);)
+        prm.apply_override(line);
+      granulo::dem::parse_parameters(prm, "fuzz.prm");
+    });
+  else
+    granulo::fuzz::read_fem([&](dealii::ParameterHandler &prm) {
+      std::istringstream lines(text);
+      for (std::string line; std::getline(lines, line);)
+        granulo::core::apply_override(prm, line);
+      granulo::fem::ProblemParameters p;
+      p.parse_parameters(prm, "fuzz.prm");
+    });
   return 0;
 }

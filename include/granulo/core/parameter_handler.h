@@ -105,6 +105,11 @@ namespace granulo::core
     /// input file given here stays relative to the working folder.
     void apply_override(const std::string &override_text);
 
+    /// Give every entry its default value back and return to the top level:
+    /// the state right after the declarations, without declaring again
+    /// (the fuzz harnesses read many inputs with one handler).
+    void restore_defaults();
+
     void print_parameters(std::ostream &out, OutputStyle style) const;
     void print_parameters(const std::string &filename, OutputStyle style) const;
 

@@ -1,6 +1,7 @@
 #ifndef GRANULO_FEM_PROBLEM_PARAMETERS_H
 #define GRANULO_FEM_PROBLEM_PARAMETERS_H
 
+#include <granulo/fem/mesh_file.h>
 #include <granulo/fem/rheology.h>
 
 #include <string>
@@ -149,6 +150,8 @@ namespace granulo::fem
     Rheology                  rheology;
     DiscretizationParameters  discretization;
     NonlinearSolverParameters solver;
+    /// Geometry/Type = mesh file: the condition of each tag of the mesh.
+    MeshFileParameters        mesh_boundaries;
     std::string               output_directory = "output";
 
     static void declare_parameters(dealii::ParameterHandler &prm);

@@ -14,6 +14,8 @@ namespace granulo::fem
   std::unique_ptr<Scene<dim>> make_plane_shear(const ProblemParameters &);
   template <int dim>
   std::unique_ptr<Scene<dim>> make_split_bottom(const ProblemParameters &);
+  template <int dim>
+  std::unique_ptr<Scene<dim>> make_mesh_file(const ProblemParameters &);
 
   template <int dim>
   std::unique_ptr<Scene<dim>> make_scene(const ProblemParameters &p)
@@ -27,6 +29,8 @@ namespace granulo::fem
           return make_plane_shear<dim>(p);
         case Type::split_bottom:
           return make_split_bottom<dim>(p);
+        case Type::mesh_file:
+          return make_mesh_file<dim>(p);
         default:
           throw std::logic_error("Geometry/Type: scene not available");
       }
