@@ -34,7 +34,57 @@ namespace granulo::dem
             mvv[a][b] += o.mvv[a][b];
             contact[a][b] += o.contact[a][b];
           }
+        for (int c = 0; c < 2; ++c)
+          mv_delta[a][c] += o.mv_delta[a][c];
       }
+    for (int c = 0; c < 2; ++c)
+      {
+        m_delta[c] += o.m_delta[c];
+        for (int e = 0; e < 2; ++e)
+          m_delta2[c][e] += o.m_delta2[c][e];
+      }
+  }
+
+  void kinetic_stress(const BinSums &s, double kinetic[3][3])
+  {
+    for (int a = 0; a < 3; ++a)
+      for (int b = 0; b < 3; ++b)
+        kinetic[a][b] = 0;
+    if (s.mass <= 0)
+      return;
+    const double M = s.mass;
+    double       C[3][2], D[2][2];
+    for (int c = 0; c < 2; ++c)
+      {
+        for (int a = 0; a < 3; ++a)
+          C[a][c] = s.mv_delta[a][c] - s.momentum[a] * s.m_delta[c] / M;
+        for (int e = 0; e < 2; ++e)
+          D[c][e] = s.m_delta2[c][e] - s.m_delta[c] * s.m_delta[e] / M;
+      }
+    // D^-1 of the coordinates that vary in the bin (a 1D bin has none
+    // along the second; a bin with one sphere position has none at all).
+    double       Dinv[2][2] = {};
+    const double tiny       = 1e-12 * (std::abs(D[0][0]) + std::abs(D[1][1]));
+    const double det        = D[0][0] * D[1][1] - D[0][1] * D[1][0];
+    if (D[1][1] <= tiny && D[0][0] > tiny)
+      Dinv[0][0] = 1 / D[0][0];
+    else if (D[0][0] <= tiny && D[1][1] > tiny)
+      Dinv[1][1] = 1 / D[1][1];
+    else if (D[0][0] > tiny && D[1][1] > tiny && det > 1e-9 * D[0][0] * D[1][1])
+      {
+        Dinv[0][0] = D[1][1] / det;
+        Dinv[1][1] = D[0][0] / det;
+        Dinv[0][1] = Dinv[1][0] = -D[0][1] / det;
+      }
+    for (int a = 0; a < 3; ++a)
+      for (int b = 0; b < 3; ++b)
+        {
+          double fit = 0;
+          for (int c = 0; c < 2; ++c)
+            for (int e = 0; e < 2; ++e)
+              fit += C[a][c] * Dinv[c][e] * C[b][e];
+          kinetic[a][b] = s.mvv[a][b] - s.momentum[a] * s.momentum[b] / M - fit;
+        }
   }
 
   void WallSums::add(const WallSums &o)
@@ -117,8 +167,18 @@ namespace granulo::dem
       if (fold)
         c = lo + (c - lo) - std::floor((c - lo) / period) * period;
       const int k = static_cast<int>(std::floor((c - lo) / width));
+      if (!fold)
+        // Bounded by walls: the bins run between the wall surfaces, and a
+        // grain centre or contact point between a wall's sphere centres
+        // and its surface belongs to the end bin.
+        return std::clamp(k, 0, static_cast<int>(n_bins) - 1);
       return (k >= 0 && k < static_cast<int>(n_bins)) ? k : -1;
     };
+    // Lees–Edwards: a sphere that has left the box by less than the skin
+    // (wrapped only at list builds) is counted in its image inside the
+    // box, whose flow velocity differs by -n_periods * rate * L.
+    auto periods_out = [&](double c) { return fold ? std::floor((c - lo) / period) : 0.0; };
+    const double image_velocity = g.lees_edwards_rate * period;
 
     // Volume of a sphere (centre coordinate c, radius r) in each bin it
     // overlaps, by slicing it with the bin faces (planes; cylinders are
@@ -165,11 +225,20 @@ namespace granulo::dem
         if (k < 0)
           continue;
         auto        &b = bins[k];
-        const Vec3   v = basis.to_local(p.velocity[i]);
-        const double m = p.mass[i];
+        const double n_out = periods_out(c);
+        Vec3         v     = basis.to_local(p.velocity[i]);
+        v[0] -= n_out * image_velocity;
+        const double m     = p.mass[i];
+        const double delta[2] = {c - n_out * period - lo - (k + 0.5) * width, 0.0};
         b.mass += m;
         if (large)
           b.mass_large += m;
+        for (int e = 0; e < 2; ++e)
+          {
+            b.m_delta[e] += m * delta[e];
+            for (int f = 0; f < 2; ++f)
+              b.m_delta2[e][f] += m * delta[e] * delta[f];
+          }
         for (int a = 0; a < 3; ++a)
           {
             b.momentum[a] += m * v[a];
@@ -177,6 +246,8 @@ namespace granulo::dem
               b.momentum_large[a] += m * v[a];
             for (int e = 0; e < 3; ++e)
               b.mvv[a][e] += m * v[a] * v[e];
+            for (int e = 0; e < 2; ++e)
+              b.mv_delta[a][e] += m * v[a] * delta[e];
           }
       }
 
@@ -388,12 +459,11 @@ namespace granulo::dem
           o.w_large = s.mass_large > 0 ? s.momentum_large[1] / s.mass_large - v_mix : nan;
           o.w_small = m_small > 0 ? (s.momentum[1] - s.momentum_large[1]) / m_small - v_mix : nan;
         }
+        double kinetic[3][3];
+        kinetic_stress(s, kinetic);
         for (int a = 0; a < 3; ++a)
           for (int b = 0; b < 3; ++b)
-            {
-              const double kinetic = s.mass > 0 ? s.mvv[a][b] - s.momentum[a] * s.momentum[b] / s.mass : 0;
-              o.stress[a][b]       = (s.contact[a][b] + kinetic) / s.bin_volume;
-            }
+            o.stress[a][b] = (s.contact[a][b] + kinetic[a][b]) / s.bin_volume;
         const StressMeasures m = stress_measures(o.stress);
         o.P         = m.P;
         o.tau       = m.tau;
@@ -464,10 +534,11 @@ namespace granulo::dem
         volume += s.bin_volume;
         solid += s.solid_volume;
         solid_large += s.solid_volume_large;
+        double kinetic[3][3];
+        kinetic_stress(s, kinetic);
         for (int a = 0; a < 3; ++a)
           for (int b = 0; b < 3; ++b)
-            stress[a][b] += s.contact[a][b] +
-                            (s.mass > 0 ? s.mvv[a][b] - s.momentum[a] * s.momentum[b] / s.mass : 0);
+            stress[a][b] += s.contact[a][b] + kinetic[a][b];
       }
     o.coordinate = nan;
     o.phi        = solid / volume;

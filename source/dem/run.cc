@@ -84,16 +84,17 @@ namespace granulo::dem
       return "";
     }
 
-    /// Checkpoint layout 3: run magic, layout word, payload size (u64),
+    /// Checkpoint layout 4: run magic, layout word, payload size (u64),
     /// CRC-32 of the payload (u32), 4 zero bytes, payload (simulation
     /// state, profile sums, time series, snapshot list). The layout word is
     /// raised whenever a stored struct changes (layout 1 had no version
     /// word: the simulation's magic followed the run magic directly; layout
-    /// 2 had no size and checksum). The checksum makes a truncated or
+    /// 2 had no size and checksum; layout 3 had no offset moments in the
+    /// bin sums). The checksum makes a truncated or
     /// corrupted file fail on restart with a message instead of being
     /// half-read.
     constexpr std::uint64_t run_magic          = 0x4e55524d454447ull;
-    constexpr std::uint64_t run_layout         = 3;
+    constexpr std::uint64_t run_layout         = 4;
     constexpr std::uint64_t simulation_magic_1 = 0x314b434d454447ull;
     constexpr std::size_t   header_size        = 32;
 

@@ -461,21 +461,40 @@ namespace granulo::dem
           return {sim.box.lo.y, sim.box.lo.y + sim.box.length.y};
         case SceneType::plane_shear_gravity:
           {
-            // Between the mean centre heights of the two rough walls.
-            double y[2] = {0, 0}, n[2] = {0, 0};
+            // Between the surfaces of the two rough walls: the mean centre
+            // height of each wall's spheres plus (bottom) or minus (top)
+            // their mean radius. From the centres, the end bins would hold
+            // the walls' own interstices, which grains barely enter, and
+            // report half the solid fraction of the packing.
+            double y[2] = {0, 0}, r[2] = {0, 0}, n[2] = {0, 0};
             for (std::size_t i = 0; i < sim.particles.size(); ++i)
               {
                 const int g = sim.particles.wall_group[i];
                 if (g >= 0)
                   {
                     y[g] += sim.particles.position[i].y;
+                    r[g] += sim.particles.radius[i];
                     n[g] += 1;
                   }
               }
-            return {y[0] / n[0], y[1] / n[1]};
+            return {(y[0] + r[0]) / n[0], (y[1] - r[1]) / n[1]};
           }
         case SceneType::annular:
-          return {sim.walls[0].radius, sim.walls[1].radius};
+          {
+            // Between the cylinders' surfaces (centre radius plus or minus
+            // the wall spheres' radius), as above.
+            double r[2] = {0, 0}, n[2] = {0, 0};
+            for (std::size_t i = 0; i < sim.particles.size(); ++i)
+              {
+                const int g = sim.particles.wall_group[i];
+                if (g == 0 || g == 1)
+                  {
+                    r[g] += sim.particles.radius[i];
+                    n[g] += 1;
+                  }
+              }
+            return {sim.walls[0].radius + r[0] / n[0], sim.walls[1].radius - r[1] / n[1]};
+          }
         default:
           return {s.fixed_lo, s.fixed_hi};
       }

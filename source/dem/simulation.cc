@@ -106,16 +106,34 @@ namespace granulo::dem
   {
     const double dt = time_step;
 
-    // Height servo: affine dilation of the box and of all positions.
+    // Height servo: affine dilation of the box and of all positions along
+    // y about box.lo.y. The mean shear flow v_x = shear_rate (y - centre)
+    // (centre = lo + L_y/2) is carried in the velocities, so it must be
+    // dilated with the positions: a sphere moved from y to
+    // y' = lo + (y - lo) scale sits at y' - centre' = scale (y - centre),
+    // where the flow is shear_rate scale (y - centre). Its x velocity is
+    // raised by shear_rate (scale - 1)(y - centre) and the fluctuations
+    // are kept. (Positions only would leave the flow of the compacted
+    // packing steeper than the images impose, a velocity profile that
+    // relaxes over (L_y/d)^2 I^2/mu strain units.) The y and z velocities
+    // are fluctuations about a zero mean, and the dilation rate itself is
+    // not put into the velocities (as the images' velocities do not carry
+    // it either).
     if (servo.active)
       {
         const double scale =
           1.0 + servo.control.strain_rate(servo.measured_stress) * dt;
+        const double lo = box.lo.y, centre = box.lo.y + 0.5 * box.length.y;
+        const double dv = box.lees_edwards ? box.shear_rate * (scale - 1.0) : 0.0;
         box.length.y *= scale;
 #pragma omp parallel for schedule(static)
         for (std::size_t i = 0; i < particles.size(); ++i)
-          particles.position[i].y =
-            box.lo.y + (particles.position[i].y - box.lo.y) * scale;
+          {
+            const double y = particles.position[i].y;
+            particles.position[i].y = lo + (y - lo) * scale;
+            if (particles.is_free(i))
+              particles.velocity[i].x += dv * (y - centre);
+          }
       }
     if (box.lees_edwards)
       {
@@ -131,9 +149,10 @@ namespace granulo::dem
           case WallGroup::Motion::translating:
             if (w.load_controlled)
               {
-                w.velocity.y += 0.5 * dt * w.load_acceleration;
+                double &v = w.velocity[w.load_axis];
+                v += 0.5 * dt * w.load_acceleration;
                 if (w.max_speed > 0)
-                  w.velocity.y = std::clamp(w.velocity.y, -w.max_speed, w.max_speed);
+                  v = std::clamp(v, -w.max_speed, w.max_speed);
               }
             break;
           case WallGroup::Motion::radial_servo:
@@ -596,12 +615,14 @@ namespace granulo::dem
     for (auto &w : walls)
       if (w.motion == WallGroup::Motion::translating && w.load_controlled)
         {
+          const int a = w.load_axis;
           w.load_acceleration =
-            (w.total_force.y - w.target_pressure * w.load_area) / w.total_mass + gravity.y;
+            (w.total_force[a] - w.target_pressure * w.load_area) / w.total_mass + gravity[a];
+          double &v = w.velocity[a];
           if (kick)
-            w.velocity.y += dtf * w.load_acceleration;
+            v += dtf * w.load_acceleration;
           if (w.max_speed > 0)
-            w.velocity.y = std::clamp(w.velocity.y, -w.max_speed, w.max_speed);
+            v = std::clamp(v, -w.max_speed, w.max_speed);
         }
   }
 

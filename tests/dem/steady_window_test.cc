@@ -110,37 +110,41 @@ TEST(dem_steady_window, LeesEdwardsEndBinsUseThePeriodicImage)
   EXPECT_NEAR(evaluate_bins(sums, walls, 1, 1)[0].gamma_dot, 4.5 - 1.9, 1e-12);
 }
 
-// A small Lees–Edwards box (300 spheres, 7 x 5.5 x 7 diameters, I = 0.1,
+// A small Lees–Edwards box (600 spheres, 10 x 5.5 x 10 diameters, I = 0.1,
 // P = 10 kPa) prepared over 2 strain units and sheared for 10 more reaches
-// homogeneous shear: every bin's shear rate is within 5 % of the imposed
-// 100 1/s, sigma_xy is the same in every bin within two error bars, the
-// servo holds P, and the window is found steady.
+// homogeneous shear: every bin's shear rate (4 bins) is within 5 % of the
+// imposed 100 1/s, sigma_xy is the same in every bin within two error
+// bars, the servo holds P, and the window is found steady. (The bins'
+// rates fluctuate slowly about the imposed one: with 300 spheres in a
+// 7 x 7 cross-section and 5 bins four seeds gave spreads of +-5 to +-9 %
+// after 10 strain units, with or without the servo's velocity dilation;
+// this box gave 97.7-102.3 for seeds 1-4.)
 TEST(dem_steady_window, LeesEdwardsRunReachesHomogeneousShear)
 {
   auto prm               = test::small_simple_shear("homogeneous");
-  prm.n_particles        = 300;
-  prm.box_x_diameters    = 7;
-  prm.box_z_diameters    = 7;
+  prm.n_particles        = 600;
+  prm.box_x_diameters    = 10;
+  prm.box_z_diameters    = 10;
   prm.preparation_strain = 2;
   prm.n_steps            = 100000;
   prm.sample_interval    = 100;
   prm.time_series_interval = 100;
   prm.averaging_start    = 0;
-  prm.n_bins             = 5;
+  prm.n_bins             = 4;
   ASSERT_TRUE(test::run(prm));
   const std::string file    = prm.output_directory + "/profile.csv";
   const auto        rate    = test::csv_column(file, "gamma_dot");
   const auto        sxy     = test::csv_column(file, "s_xy");
   const auto        sxy_err = test::csv_column(file, "s_xy_err");
   const double      imposed = 0.1 * std::sqrt(1e4 / 2500) / 0.002;
-  ASSERT_EQ(rate.size(), 5u);
+  ASSERT_EQ(rate.size(), 4u);
   double mean_sxy = 0;
-  for (std::size_t k = 0; k < 5; ++k)
+  for (std::size_t k = 0; k < 4; ++k)
     {
       EXPECT_NEAR(rate[k], imposed, 0.05 * imposed) << "bin " << k;
-      mean_sxy += sxy[k] / 5;
+      mean_sxy += sxy[k] / 4;
     }
-  for (std::size_t k = 0; k < 5; ++k)
+  for (std::size_t k = 0; k < 4; ++k)
     {
       EXPECT_GT(sxy_err[k], 0);
       EXPECT_LE(std::abs(sxy[k] - mean_sxy), 2 * sxy_err[k]) << "bin " << k;

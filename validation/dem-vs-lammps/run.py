@@ -11,7 +11,9 @@ diameter), averaged over the second part of the run, with block errors.
 Writes results.csv (one row per phi and code); plot.py makes the figure.
 
 usage: validation/dem-vs-lammps/run.py [--build build] [--phi 0.55,0.565,0.58]
-          [--strain 10] [--jobs 2] [--only lammps|granulo]
+          [--strain 10] [--jobs 2] [--pairs hooke-history|granular-no-tension]
+          [--reuse-lammps --work DIR | --lammps-from results-PAIRS.csv]
+          [--granulo-strain S] [--granulo-average-from F] [--granulo-bins 10] [--output CSV]
 """
 import argparse
 import csv
@@ -42,6 +44,11 @@ ap.add_argument("--granulo-strain", type=float, default=None,
                 help="strain units of the granulo runs (default: --strain)")
 ap.add_argument("--granulo-average-from", type=float, default=None,
                 help="fraction of the granulo run discarded (default: --average-from)")
+ap.add_argument("--lammps-from", default=None,
+                help="take the LAMMPS rows (P, gamma_dot, ...) of this results CSV instead of "
+                     "running or reading LAMMPS (rerun granulo only)")
+ap.add_argument("--granulo-bins", type=int, default=10, help="bins of the granulo profiles")
+ap.add_argument("--output", default=None, help="results CSV (default: results-PAIRS[-granulo-rerun].csv)")
 args = ap.parse_args()
 
 # The material (prm/dem-simple-shear.prm): 2,000 spheres, d_S = 2 mm,
@@ -173,7 +180,10 @@ def granulo_command(phi, lammps):
            "--set", "Output/Sample interval=%d" % max(100, steps // 2000),
            "--set", "Output/Time series interval=%d" % max(100, steps // 2000),
            "--set", "Output/Snapshot interval=0", "--set", "Checkpoint/Interval=0",
-           "--set", "Output/Progress interval=0", "--set", "Output/Directory=" + out]
+           "--set", "Output/Progress interval=0", "--set", "Output/Directory=" + out,
+           # The LAMMPS box: 8 x L_y x 8 mean diameters (L_y about 31 d at phi = 0.55).
+           "--set", "Simple shear/Box length x=8", "--set", "Simple shear/Box length z=8",
+           "--set", "Output/Number of bins=%d" % args.granulo_bins]
     return cmd, out
 
 
@@ -207,12 +217,22 @@ def run_all(jobs):
 
 
 t0 = time.time()
-lcmds = [lammps_command(phi) for phi in phis]
-if args.reuse_lammps:
-    ltimes = [float("nan")] * len(lcmds)
+if args.lammps_from:
+    rows_in = [r for r in csv.DictReader(open(args.lammps_from)) if r["code"].startswith("lammps")]
+    lammps = []
+    for phi in phis:
+        r = [x for x in rows_in if abs(float(x["phi_set"]) - phi) < 1e-9]
+        if not r:
+            raise SystemExit("%s: no LAMMPS row at phi = %g" % (args.lammps_from, phi))
+        lammps.append({k: (v if k == "code" else float(v)) for k, v in r[0].items()})
+    ltimes = [l["wall_s"] for l in lammps]
 else:
-    ltimes = run_all([(c, f) for c, f, _ in lcmds])
-lammps = [lammps_result(phi, f, r) for phi, (c, f, r) in zip(phis, lcmds)]
+    lcmds = [lammps_command(phi) for phi in phis]
+    if args.reuse_lammps:
+        ltimes = [float("nan")] * len(lcmds)
+    else:
+        ltimes = run_all([(c, f) for c, f, _ in lcmds])
+    lammps = [lammps_result(phi, f, r) for phi, (c, f, r) in zip(phis, lcmds)]
 gcmds = [granulo_command(phi, l) for phi, l in zip(phis, lammps)]
 gtimes = run_all([(c, work) for c, _ in gcmds])
 granulo = [granulo_result(phi, o, l) for phi, (c, o), l in zip(phis, gcmds, lammps)]
@@ -223,7 +243,8 @@ for l, g, lt, gt in zip(lammps, granulo, ltimes, gtimes):
     rows += [l, g]
 fields = ["code", "phi_set", "phi", "phi_err", "gamma_dot", "P", "P_err", "mu", "mu_err", "I", "I_err",
           "N2_over_P", "sigma_yy", "bin_rate_min", "bin_rate_max", "wall_s"]
-with open(os.path.join(here, "results-%s%s.csv" % (args.pairs, "-granulo-rerun" if args.reuse_lammps else "")),
+rerun = args.reuse_lammps or args.lammps_from
+with open(args.output or os.path.join(here, "results-%s%s.csv" % (args.pairs, "-granulo-rerun" if rerun else "")),
           "w", newline="") as f:
     w = csv.DictWriter(f, fieldnames=fields, lineterminator="\n")
     w.writeheader()

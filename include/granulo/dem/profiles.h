@@ -20,6 +20,14 @@ namespace granulo::dem
     double mass = 0;
     double momentum[3] = {0, 0, 0};
     double mvv[3][3] = {};   // sum m v_a v_b
+    // Moments of the centres' offsets delta from the bin centre along the
+    // bin coordinates (0: gradient; 1: the second coordinate of a 2D grid,
+    // zero in 1D): sum m delta_c, sum m delta_c delta_e, sum m v_a delta_c.
+    // The kinetic stress is taken about the mean flow fitted linearly in
+    // delta over the bin (see kinetic_stress()).
+    double m_delta[2] = {0, 0};
+    double m_delta2[2][2] = {};
+    double mv_delta[3][2] = {};
     double contact[3][3] = {}; // sum f_a d_b of contacts in the bin
     // The large species (radius above Scene::large_radius).
     double solid_volume_large = 0;
@@ -41,6 +49,18 @@ namespace granulo::dem
   /// velocity fluctuations.
   std::vector<BinSums> sample_bins(const Scene &scene, unsigned int n_bins,
                                    double lo, double hi);
+
+  /// Kinetic stress sum m u (x) u of a bin (not divided by its volume),
+  /// u = v - (V + G delta) the velocity about the bin's mean flow, V the
+  /// mass-weighted mean velocity and G the gradient of the least-squares
+  /// linear fit of v in the offset delta of the centres within the bin:
+  /// sum m v v - M V V - C D^-1 C^T with C = sum m (v - V)(delta - mean)
+  /// and D = sum m (delta - mean)(delta - mean). This is the continuum's
+  /// kinetic stress (momentum flux about the local mean velocity field,
+  /// DESIGN section 4): about the bin's mean velocity alone, the mean shear
+  /// across a bin of width h would count as rho_p phi gamma_dot^2 h^2 / 12
+  /// of sigma_flow,flow (P higher by rho_p phi gamma_dot^2 h^2 / 36).
+  void kinetic_stress(const BinSums &sums, double kinetic[3][3]);
 
   /// What one wall group feels and how the grains next to it move, summed
   /// over samples. Forces are those of the grains on the wall's spheres;
@@ -103,9 +123,9 @@ namespace granulo::dem
                                        double mean_diameter, double density);
 
   /// Whole-domain values of a sample of several bins: volume fraction and
-  /// stresses over the summed volume, the kinetic stress from the velocity
-  /// fluctuations about each bin's mean (so that the mean shear flow across
-  /// the domain does not count as a kinetic stress). Only phi and the
+  /// stresses over the summed volume, the kinetic stress about each bin's
+  /// mean flow (kinetic_stress(), so that the mean shear flow across the
+  /// domain does not count as a kinetic stress). Only phi and the
   /// stress entries are set; velocities and rates are NaN.
   BinValues whole_domain(const std::vector<BinSums> &sums);
 

@@ -49,12 +49,15 @@ namespace granulo::dem
     };
     Motion motion   = Motion::translating;
     Vec3   velocity;
-    /// translating: the y velocity follows Newton's law under the grains,
-    /// gravity and the load target_pressure * load_area pushing along -y.
+    /// translating: the velocity along load_axis (y, or z for the plate of
+    /// the bottom-driven annulus) follows Newton's law under the grains,
+    /// gravity and the load target_pressure * load_area pushing along
+    /// -load_axis.
     bool   load_controlled = false;
+    int    load_axis       = 1;
     double target_pressure = 0;
     double load_area       = 0;
-    /// Bound on |velocity.y| of a load-controlled plate (> 0): it keeps the
+    /// Bound on its speed along load_axis of a load-controlled plate (> 0): it keeps the
     /// initial compaction of a loose packing gentle.
     double max_speed = 0;
     double angular_velocity = 0;

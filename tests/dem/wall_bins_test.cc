@@ -1,0 +1,81 @@
+// Bins next to rough walls start at the walls' surfaces, not at the
+// centres of the walls' spheres.
+
+#include <granulo/dem/profiles.h>
+#include <granulo/dem/scene.h>
+
+#include "run_helpers.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <omp.h>
+
+using namespace granulo::dem;
+
+// Two flat rough walls of spheres (d = 2 mm, square lattice of spacing
+// 2 mm, no jitter) with centres at y = 0 and y = 10 mm, periodic in x and z
+// (8 mm each), and between them four layers of grains (d = 2 mm) on a
+// simple cubic lattice, centres at y = 2, 4, 6, 8 mm right above the wall
+// spheres (touching, not overlapping). The wall surfaces are at y = 1 and
+// 9 mm, so four bins of 2 mm hold one layer each and every bin has the
+// lattice's solid fraction pi/6 = 0.5236. (From the sphere centres, four
+// bins of 2.5 mm would give 0.349 in the end bins: the walls' half spheres
+// off the bin volume, only the grains' lower halves in it.)
+TEST(dem_wall_bins, BinsRunBetweenTheWallSurfaces)
+{
+  omp_set_num_threads(1);
+  Scene s;
+  s.type         = SceneType::plane_shear_gravity;
+  s.geometry     = {false, 1, 0, 0, 0};
+  const double d = 0.002, L = 0.008;
+  s.bin_span     = L * L;
+  auto &sim      = s.sim;
+  sim.box.periodic = {{true, false, true}};
+  sim.box.lo       = {0, -0.002, 0};
+  sim.box.length   = {L, 0.014, L};
+  sim.contact.model                = ContactModel::thesis;
+  sim.contact.normal_stiffness     = 1e5;
+  sim.contact.tangential_stiffness = 2.0 / 7.0 * 1e5;
+  sim.contact.restitution          = 0.7;
+  sim.contact.friction             = 0.5;
+  sim.walls.resize(2);
+  s.bottom_wall = 0;
+  s.top_wall    = 1;
+  for (int a = 0; a < 4; ++a)
+    for (int c = 0; c < 4; ++c)
+      {
+        const double x = (a + 0.5) * d, z = (c + 0.5) * d;
+        sim.particles.add({x, 0, z}, d, 2500, 2, 0);
+        sim.particles.add({x, 0.010, z}, d, 2500, 2, 1);
+        for (int layer = 1; layer <= 4; ++layer)
+          sim.particles.add({x, layer * d, z}, d, 2500, 1, free_particle);
+      }
+  sim.initialize(0.1 * d);
+  const auto [lo, hi] = profile_bounds(s);
+  EXPECT_NEAR(lo, 0.001, 1e-15);
+  EXPECT_NEAR(hi, 0.009, 1e-15);
+  const auto bins = evaluate_bins(sample_bins(s, 4, lo, hi), s.geometry, d, 2500);
+  ASSERT_EQ(bins.size(), 4u);
+  for (std::size_t k = 0; k < 4; ++k)
+    EXPECT_NEAR(bins[k].phi, M_PI / 6, 1e-12) << "bin " << k;
+}
+
+// The annulus: the bins run from the inner cylinder's surface (its centre
+// radius plus the wall spheres' radius, d_w/2 = Small diameter / 2) to the
+// outer cylinder's, wherever the outer cylinder's servo has put it.
+TEST(dem_wall_bins, AnnulusBinsRunBetweenTheCylinderSurfaces)
+{
+  auto prm        = test::small_simple_shear("annulus-bounds");
+  prm.scene       = SceneType::annular;
+  prm.n_particles = 2000; // a cell more than two diameters high
+  Scene s         = build_scene(prm);
+  const double rw = 0.5 * prm.small_diameter;
+  auto [lo, hi]   = profile_bounds(s);
+  EXPECT_NEAR(lo, prm.inner_radius + rw, 1e-12);
+  EXPECT_NEAR(hi, s.sim.walls[1].radius - rw, 1e-12);
+  for (int k = 0; k < 200; ++k)
+    s.sim.advance();
+  std::tie(lo, hi) = profile_bounds(s);
+  EXPECT_NEAR(hi, s.sim.walls[1].radius - rw, 1e-12);
+}
