@@ -24,12 +24,16 @@ namespace granulo::dem
   void declare_parameters(ParameterHandler &prm)
   {
     prm.declare_entry("Scene", "simple-shear",
-                      Selection("simple-shear|plane-shear-gravity|annular|lammps-data|lammps-dump"),
+                      Selection("simple-shear|plane-shear-gravity|annular|annular-bottom|lammps-data|lammps-dump"),
                       "simple-shear: Lees-Edwards periodic box at imposed normal stress "
                       "(Loading/Confining pressure) and shear rate or inertial number; "
                       "plane-shear-gravity: rough bottom wall fixed, rough top plate moving "
                       "under a normal load, periodic in x and z; annular: Couette cell, "
-                      "rotating rough inner cylinder, periodic in z; lammps-data: start from "
+                      "rotating rough inner cylinder, periodic in z; annular-bottom: the thesis "
+                      "cell as the thesis drives it (Fig. 4.1): rough bottom plate rotating at "
+                      "Annular/Bottom angular velocity between stationary rough cylinders, a "
+                      "rough top plate (not rotating) at the confining pressure, gravity from "
+                      "Loading/Gravity (e.g. 0, 0, -9.81), profiles in (r, z) bins; lammps-data: start from "
                       "a LAMMPS data file (atom_style sphere); lammps-dump: coarse-grain the "
                       "frames of a LAMMPS text dump (no time integration).");
 
@@ -44,8 +48,9 @@ namespace granulo::dem
                       "Fraction of the solid volume in large spheres (bidisperse), in [0,1].");
     prm.declare_entry("Density", "2500", Double(0), "Particle density rho_p in kg/m^3 (thesis: 2500).");
     prm.declare_entry("Number of particles", "2000", Integer(1),
-                      "Mobile spheres (simple-shear, plane-shear-gravity, annular; the "
-                      "annular cell height follows from it at solid fraction 0.6).");
+                      "Mobile spheres (simple-shear, plane-shear-gravity, annular, "
+                      "annular-bottom; the annular fill height follows from it at solid "
+                      "fraction 0.6).");
     prm.declare_entry("Initial solid fraction", "0.3", Double(0.01, 0.4),
                       "Solid fraction of the random initial packing (random sequential "
                       "insertion, in [0.01,0.4]); the servo or plate then compacts it.");
@@ -102,8 +107,8 @@ namespace granulo::dem
     prm.declare_entry("Confining pressure", "1e4", Double(0),
                       "Target stress in Pa (compression positive): of the simple-shear box "
                       "servo the mean pressure tr(sigma)/3 or sigma_yy (Simple shear/Controlled "
-                      "stress); the normal load per area of the plane-shear plate; the radial "
-                      "stress on the annular outer wall.");
+                      "stress); the normal load per area of the plane-shear plate and of the "
+                      "annular-bottom top plate; the radial stress on the annular outer wall.");
     prm.declare_entry("Gravity", "0, 0, 0", List(Double(), 3, 3),
                       "Gravity vector g_x, g_y, g_z in m/s^2.");
     prm.leave_subsection();
@@ -145,7 +150,15 @@ namespace granulo::dem
     prm.enter_subsection("Annular");
     prm.declare_entry("Inner radius", "0.02", Double(0), "Radius of the inner cylinder (sphere centres) in m.");
     prm.declare_entry("Outer radius", "0.035", Double(0), "Radius of the outer cylinder (sphere centres) in m.");
-    prm.declare_entry("Inner angular velocity", "5", Double(), "Omega of the inner cylinder in rad/s.");
+    prm.declare_entry("Inner angular velocity", "5", Double(), "Omega of the inner cylinder in rad/s (annular).");
+    prm.declare_entry("Bottom angular velocity", "2", Double(),
+                      "Omega of the rough bottom plate in rad/s (annular-bottom; the cylinders "
+                      "and the top plate do not rotate).");
+    prm.declare_entry("Inner cylinder", "stationary", Selection("stationary|with-bottom"),
+                      "annular-bottom: stationary (the thesis cell as Fig. 4.1 draws it), or "
+                      "turning with the bottom plate at Bottom angular velocity (then the "
+                      "grains at the inner cylinder move at Omega R_in, the start of thesis "
+                      "Eq. 4.1).");
     prm.declare_entry("Outer wall", "pressure", Selection("pressure|fixed"),
                       "pressure: the outer radius is servoed to Loading/Confining pressure; "
                       "fixed: the servo compacts the loose packing until the wall reaches "
@@ -175,6 +188,10 @@ namespace granulo::dem
     prm.declare_entry("Time series interval", "100", Integer(0), "Steps between rows of timeseries.csv (0: none).");
     prm.declare_entry("Snapshot interval", "0", Integer(0), "Steps between VTP particle snapshots (0: none).");
     prm.declare_entry("Number of bins", "10", Integer(1), "Bins of profile.csv along y or r (>= 1).");
+    prm.declare_entry("Number of z bins", "1", Integer(1),
+                      "annular-bottom: bins along z between the bottom and top plate surfaces "
+                      "(>= 1); profile.csv then holds the (r, z) grid, one row per bin with "
+                      "columns r and z, ordered by z layer, then r.");
     prm.declare_entry("Number of blocks", "10", Integer(1), "Blocks of the steady window for error bars (>= 1).");
     prm.declare_entry("Window", "steady", Selection("steady|fixed"),
                       "steady: the averaging window starts where phi, P and mu stop drifting "
@@ -243,6 +260,7 @@ namespace granulo::dem
     p.scene = scene == "simple-shear" ? SceneType::simple_shear :
               scene == "plane-shear-gravity" ? SceneType::plane_shear_gravity :
               scene == "annular" ? SceneType::annular :
+              scene == "annular-bottom" ? SceneType::annular_bottom :
               scene == "lammps-data" ? SceneType::lammps_data : SceneType::lammps_dump;
 
     prm.enter_subsection("Particles");
@@ -309,6 +327,8 @@ namespace granulo::dem
     p.outer_radius           = prm.get_double("Outer radius");
     p.inner_angular_velocity = prm.get_double("Inner angular velocity");
     p.outer_wall_servo       = prm.get("Outer wall") == "pressure";
+    p.bottom_angular_velocity = prm.get_double("Bottom angular velocity");
+    p.inner_cylinder_with_bottom = prm.get("Inner cylinder") == "with-bottom";
     prm.leave_subsection();
 
     prm.enter_subsection("LAMMPS");
@@ -332,6 +352,7 @@ namespace granulo::dem
     p.time_series_interval = prm.get_integer("Time series interval");
     p.snapshot_interval    = prm.get_integer("Snapshot interval");
     p.n_bins               = prm.get_integer("Number of bins");
+    p.n_z_bins             = prm.get_integer("Number of z bins");
     p.n_blocks             = prm.get_integer("Number of blocks");
     p.averaging_start      = prm.get_double("Averaging start");
     p.steady_window        = prm.get("Window") == "steady";
@@ -353,7 +374,8 @@ namespace granulo::dem
     require(p.scene != SceneType::lammps_dump || !p.dump_file.empty(), file, "LAMMPS/Dump file",
             "required for Scene = lammps-dump");
     require(p.gradient_axis != p.flow_axis, file, "LAMMPS/Flow axis", "must differ from Gradient axis");
-    require(p.scene != SceneType::annular || p.outer_radius > p.inner_radius, file,
+    require((p.scene != SceneType::annular && p.scene != SceneType::annular_bottom) ||
+              p.outer_radius > p.inner_radius, file,
             "Annular/Outer radius", "must exceed Inner radius");
     require(p.time_step > 0, file, "Integration/Time step", "must be positive");
     check_generated_scene(p);

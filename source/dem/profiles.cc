@@ -20,6 +20,8 @@ namespace granulo::dem
     samples += o.samples;
     lo += o.lo;
     hi += o.hi;
+    z_lo += o.z_lo;
+    z_hi += o.z_hi;
     bin_volume += o.bin_volume;
     solid_volume += o.solid_volume;
     mass += o.mass;
@@ -92,6 +94,7 @@ namespace granulo::dem
     samples += o.samples;
     surface += o.surface;
     area += o.area;
+    arm += o.arm;
     normal_force += o.normal_force;
     flow_force += o.flow_force;
     torque += o.torque;
@@ -149,17 +152,32 @@ namespace granulo::dem
     const Simulation      &sim = scene.sim;
     const Particles       &p   = sim.particles;
     const ProfileGeometry &g   = scene.geometry;
-    std::vector<BinSums>   bins(n_bins);
+    const unsigned int     n_z = g.cylindrical ? std::max(1u, g.n_z_bins) : 1u;
+    const bool             grid = n_z > 1;
+    std::vector<BinSums>   bins(static_cast<std::size_t>(n_bins) * n_z);
     const double           width = (hi - lo) / n_bins;
-    for (unsigned int k = 0; k < n_bins; ++k)
-      {
-        auto &b   = bins[k];
-        b.samples = 1;
-        b.lo      = lo + k * width;
-        b.hi      = lo + (k + 1) * width;
-        b.bin_volume = g.cylindrical ? M_PI * (b.hi * b.hi - b.lo * b.lo) * scene.bin_span :
-                                       width * scene.bin_span;
-      }
+    const auto [z_lo, z_hi]      = grid ? profile_z_bounds(scene) : std::pair<double, double>{0, 0};
+    const double           z_width = (z_hi - z_lo) / n_z;
+    for (unsigned int kz = 0; kz < n_z; ++kz)
+      for (unsigned int k = 0; k < n_bins; ++k)
+        {
+          auto &b   = bins[kz * n_bins + k];
+          b.samples = 1;
+          b.lo      = lo + k * width;
+          b.hi      = lo + (k + 1) * width;
+          b.z_lo    = z_lo + kz * z_width;
+          b.z_hi    = z_lo + (kz + 1) * z_width;
+          const double span = grid ? z_width : scene.bin_span;
+          b.bin_volume = g.cylindrical ? M_PI * (b.hi * b.hi - b.lo * b.lo) * span :
+                                         width * span;
+        }
+    // Layer of a height z (grids only), the end layers taking what lies
+    // between a plate's sphere centres and its surface.
+    auto layer_of = [&](double z) -> int {
+      return grid ? std::clamp(static_cast<int>(std::floor((z - z_lo) / z_width)), 0,
+                               static_cast<int>(n_z) - 1) :
+                    0;
+    };
     // Periodic gradient direction (Lees–Edwards): fold into the box.
     const bool   fold   = !g.cylindrical && sim.box.periodic[g.gradient_axis];
     const double period = sim.box.length[g.gradient_axis];
@@ -183,11 +201,26 @@ namespace granulo::dem
     // Volume of a sphere (centre coordinate c, radius r) in each bin it
     // overlaps, by slicing it with the bin faces (planes; cylinders are
     // taken as planes at the centre's radius, exact to O((r/R)^2)).
-    auto spread_volume = [&](double c, double r, auto &&add) {
+    auto spread_volume = [&](double c, double z, double r, auto &&add) {
       auto below = [r](double u) { // volume below centre offset u
         u = std::clamp(u, -r, r);
         return M_PI * (r * r * (u + r) - (u * u * u + r * r * r) / 3);
       };
+      // Fractions of the sphere in the z layers it overlaps (one layer of
+      // fraction 1 without a grid).
+      int    layer_first = 0, n_layers = 1;
+      double layer_fraction[16] = {1};
+      if (grid)
+        {
+          const double whole = 4.0 / 3.0 * M_PI * r * r * r;
+          const int    l0    = static_cast<int>(std::floor((z - r - z_lo) / z_width));
+          const int    l1    = static_cast<int>(std::floor((z + r - z_lo) / z_width));
+          layer_first = l0;
+          n_layers    = std::min(16, l1 - l0 + 1);
+          for (int l = 0; l < n_layers; ++l)
+            layer_fraction[l] =
+              (below(z_lo + (l0 + l + 1) * z_width - z) - below(z_lo + (l0 + l) * z_width - z)) / whole;
+        }
       const int k0 = static_cast<int>(std::floor((c - r - lo) / width));
       const int k1 = static_cast<int>(std::floor((c + r - lo) / width));
       for (int k = k0; k <= k1; ++k)
@@ -196,8 +229,14 @@ namespace granulo::dem
           int          kk   = k;
           if (fold)
             kk = ((k % static_cast<int>(n_bins)) + static_cast<int>(n_bins)) % static_cast<int>(n_bins);
-          if (kk >= 0 && kk < static_cast<int>(n_bins) && part > 0)
-            add(bins[kk], part);
+          if (kk < 0 || kk >= static_cast<int>(n_bins) || part <= 0)
+            continue;
+          for (int l = 0; l < n_layers; ++l)
+            {
+              const int kz = layer_first + l;
+              if (kz >= 0 && kz < static_cast<int>(n_z) && layer_fraction[l] > 0)
+                add(bins[static_cast<std::size_t>(kz) * n_bins + kk], part * layer_fraction[l]);
+            }
         }
     };
     if (fold && std::abs(period - (hi - lo)) > 1e-9 * period)
@@ -212,11 +251,11 @@ namespace granulo::dem
           {
             // Glued wall spheres: their volume is not available to the
             // grains, nor part of the volume over which stresses average.
-            spread_volume(c, r, [](BinSums &b, double part) { b.bin_volume -= part; });
+            spread_volume(c, p.position[i].z, r, [](BinSums &b, double part) { b.bin_volume -= part; });
             continue;
           }
         const bool large = r > scene.large_radius;
-        spread_volume(c, r, [large](BinSums &b, double part) {
+        spread_volume(c, p.position[i].z, r, [large](BinSums &b, double part) {
           b.solid_volume += part;
           if (large)
             b.solid_volume_large += part;
@@ -224,12 +263,14 @@ namespace granulo::dem
         const int k = bin_of(c);
         if (k < 0)
           continue;
-        auto        &b = bins[k];
+        const int    kz = layer_of(p.position[i].z);
+        auto        &b = bins[static_cast<std::size_t>(kz) * n_bins + k];
         const double n_out = periods_out(c);
         Vec3         v     = basis.to_local(p.velocity[i]);
         v[0] -= n_out * image_velocity;
         const double m     = p.mass[i];
-        const double delta[2] = {c - n_out * period - lo - (k + 0.5) * width, 0.0};
+        const double delta[2] = {c - n_out * period - lo - (k + 0.5) * width,
+                                 grid ? p.position[i].z - z_lo - (kz + 0.5) * z_width : 0.0};
         b.mass += m;
         if (large)
           b.mass_large += m;
@@ -260,10 +301,11 @@ namespace granulo::dem
       const int    k     = bin_of(c);
       if (k < 0)
         return;
+      auto      &b  = bins[static_cast<std::size_t>(layer_of(xc.z)) * n_bins + k];
       const Vec3 fl = basis.to_local(f), dl = basis.to_local(d);
       for (int a = 0; a < 3; ++a)
         for (int e = 0; e < 3; ++e)
-          bins[k].contact[a][e] += fl[a] * dl[e];
+          b.contact[a][e] += fl[a] * dl[e];
     };
     if (scene.has_dump_contacts)
       {
@@ -286,7 +328,7 @@ namespace granulo::dem
           {
             double      c;
             const Basis basis = basis_at(g, p.position[i], c);
-            const int   k     = bin_of(c);
+            const int   k     = bin_of(c) + static_cast<int>(n_bins) * layer_of(p.position[i].z);
             if (k < 0)
               continue;
             const double s[3][3] = {{st[i][0], st[i][3], st[i][4]},
@@ -317,7 +359,7 @@ namespace granulo::dem
     return bins;
   }
 
-  StressMeasures stress_measures(const double stress[3][3])
+  StressMeasures stress_measures(const double stress[3][3], bool two_dimensional)
   {
     double s[3][3];
     for (int a = 0; a < 3; ++a)
@@ -325,7 +367,7 @@ namespace granulo::dem
         s[a][b] = 0.5 * (stress[a][b] + stress[b][a]);
     StressMeasures m;
     m.P   = (s[0][0] + s[1][1] + s[2][2]) / 3;
-    m.tau = std::abs(s[0][1]);
+    m.tau = two_dimensional ? std::hypot(s[0][1], s[0][2]) : std::abs(s[0][1]);
     m.mu  = m.tau / m.P;
     double dev2 = 0; // sigma':sigma'
     for (int a = 0; a < 3; ++a)
@@ -351,9 +393,13 @@ namespace granulo::dem
     const auto            &nl = sim.neighbors;
     if (n_walls == 0 || nl.first.size() != p.size() + 1)
       return out;
-    // Mean centre position (along the gradient), sphere radius and the
-    // grains' side of each wall: the walls' own spheres.
+    // Mean centre position (along the wall's normal axis: the gradient, or
+    // z for the plates of the bottom-driven annulus), sphere radius and
+    // the grains' side of each wall: the walls' own spheres.
     std::vector<double> centre(n_walls, 0), radius(n_walls, 0), count(n_walls, 0);
+    auto axis_of = [&](std::size_t w) {
+      return w < scene.wall_normal_axis.size() ? scene.wall_normal_axis[w] : 1;
+    };
     for (std::size_t i = 0; i < p.size(); ++i)
       if (!p.is_free(i))
         {
@@ -361,24 +407,34 @@ namespace granulo::dem
           double     c;
           const Basis basis = basis_at(g, p.position[i], c);
           const Vec3  f     = basis.to_local(p.force[i]);
-          centre[w] += c;
+          const int   axis  = axis_of(w);
+          centre[w] += axis == 1 ? c : p.position[i].z;
           radius[w] += p.radius[i];
           count[w] += 1;
           out[w].flow_force += f[0];
-          out[w].normal_force += f[1]; // along +gradient, signed below
+          out[w].normal_force += f[axis]; // along +axis, signed below
           if (g.cylindrical)
             {
               const Vec3 rel{p.position[i].x - g.axis_x, p.position[i].y - g.axis_y, 0};
               out[w].torque += rel.x * p.force[i].y - rel.y * p.force[i].x + p.torque[i].z;
             }
         }
-    double mid = 0, n_all = 0;
+    // Middle of the walls along each normal axis (the mean of their
+    // sphere centres).
+    double mid[3] = {0, 0, 0}, n_all[3] = {0, 0, 0};
     for (std::size_t w = 0; w < n_walls; ++w)
       {
-        mid += centre[w];
-        n_all += count[w];
+        mid[axis_of(w)] += centre[w];
+        n_all[axis_of(w)] += count[w];
       }
-    mid = n_all > 0 ? mid / n_all : 0;
+    for (int a = 0; a < 3; ++a)
+      mid[a] = n_all[a] > 0 ? mid[a] / n_all[a] : 0;
+    // The grains' extent between the walls along r and z (bottom-driven
+    // annulus: the cylinders' area is over the grains' height, the plates'
+    // between the cylinders).
+    const bool plates = !scene.wall_normal_axis.empty();
+    const auto [r_lo, r_hi] = plates ? profile_bounds(scene) : std::pair<double, double>{0, 0};
+    const auto [z_lo, z_hi] = plates ? profile_z_bounds(scene) : std::pair<double, double>{0, 0};
     for (std::size_t w = 0; w < n_walls; ++w)
       {
         auto &o = out[w];
@@ -390,10 +446,21 @@ namespace granulo::dem
         // Grains lie towards the middle of the walls: the surface is one
         // sphere radius from the centres on that side, and the normal
         // pointing away from the grains is the outward one.
-        const double side = centre[w] <= mid ? 1.0 : -1.0;
+        const int    axis = axis_of(w);
+        const double side = centre[w] <= mid[axis] ? 1.0 : -1.0;
         o.surface      = centre[w] + side * radius[w];
-        o.area         = g.cylindrical ? 2 * M_PI * o.surface * scene.bin_span : scene.bin_span;
         o.normal_force = -side * o.normal_force;
+        if (axis == 2)
+          {
+            o.area = M_PI * (r_hi * r_hi - r_lo * r_lo);
+            o.arm  = 2.0 / 3.0 * (r_hi * r_hi * r_hi - r_lo * r_lo * r_lo) / (r_hi * r_hi - r_lo * r_lo);
+          }
+        else
+          {
+            const double span = plates ? z_hi - z_lo : scene.bin_span;
+            o.area = g.cylindrical ? 2 * M_PI * o.surface * span : span;
+            o.arm  = g.cylindrical ? o.surface : 0;
+          }
       }
     // Grains touching each wall (each grain counted once per wall).
     std::vector<std::int8_t> touches(p.size() * n_walls, 0);
@@ -443,6 +510,7 @@ namespace granulo::dem
         const BinSums &s = sums[k];
         BinValues     &o = out[k];
         o.coordinate     = 0.5 * (s.lo + s.hi) / s.samples;
+        o.z              = 0.5 * (s.z_lo + s.z_hi) / s.samples;
         o.phi            = s.solid_volume / s.bin_volume;
         for (int a = 0; a < 3; ++a)
           {
@@ -464,7 +532,7 @@ namespace granulo::dem
         for (int a = 0; a < 3; ++a)
           for (int b = 0; b < 3; ++b)
             o.stress[a][b] = (s.contact[a][b] + kinetic[a][b]) / s.bin_volume;
-        const StressMeasures m = stress_measures(o.stress);
+        const StressMeasures m = stress_measures(o.stress, geometry.n_z_bins > 1);
         o.P         = m.P;
         o.tau       = m.tau;
         o.mu        = m.mu;
@@ -472,6 +540,35 @@ namespace granulo::dem
         o.mu_normal = m.mu_normal;
         o.N_1       = m.N_1;
         o.N_2       = m.N_2;
+      }
+    if (geometry.cylindrical && geometry.n_z_bins > 1)
+      {
+        // (r, z) grid: gamma_dot = r |grad omega| from central differences
+        // of omega = v_theta / r along r within a layer and along z within
+        // a column (one-sided at the grid's edges).
+        const std::size_t nz = geometry.n_z_bins, nr = out.size() / nz;
+        auto omega = [&](std::size_t kr, std::size_t kz) {
+          const auto &o = out[kz * nr + kr];
+          return o.velocity[0] / o.coordinate;
+        };
+        for (std::size_t kz = 0; kz < nz; ++kz)
+          for (std::size_t kr = 0; kr < nr; ++kr)
+            {
+              auto             &o  = out[kz * nr + kr];
+              const std::size_t ra = kr > 0 ? kr - 1 : kr, rb = kr + 1 < nr ? kr + 1 : kr;
+              const std::size_t za = kz > 0 ? kz - 1 : kz, zb = kz + 1 < nz ? kz + 1 : kz;
+              const double d_r = rb > ra ? (omega(rb, kz) - omega(ra, kz)) /
+                                             (out[kz * nr + rb].coordinate - out[kz * nr + ra].coordinate) :
+                                           0.0;
+              const double d_z = zb > za ? (omega(kr, zb) - omega(kr, za)) /
+                                             (out[zb * nr + kr].z - out[za * nr + kr].z) :
+                                           0.0;
+              const double rate = nr > 1 || nz > 1 ? o.coordinate * std::hypot(d_r, d_z) : nan;
+              o.gamma_dot = rate;
+              o.I         = rate * mean_diameter / std::sqrt(o.P / density);
+              o.g         = rate / o.mu;
+            }
+        return out;
       }
     // Shear rate from the mean flow profile: dv/dy, or r d(v_theta/r)/dr,
     // by central differences; one-sided at walls, and across the periodic
@@ -540,7 +637,7 @@ namespace granulo::dem
           for (int b = 0; b < 3; ++b)
             stress[a][b] += s.contact[a][b] + kinetic[a][b];
       }
-    o.coordinate = nan;
+    o.coordinate = o.z = nan;
     o.phi        = solid / volume;
     for (int a = 0; a < 3; ++a)
       {
@@ -791,13 +888,16 @@ namespace granulo::dem
     std::ofstream out(file);
     if (!out)
       throw core::InputError("cannot write " + file);
-    out << std::setprecision(10) << coord;
+    const bool grid = geometry.cylindrical && geometry.n_z_bins > 1;
+    out << std::setprecision(10) << coord << (grid ? ",z" : "");
     for (const auto &nm : names)
       out << ',' << nm << ',' << nm << "_err";
     out << '\n';
     for (unsigned int k = 0; k < n_bins; ++k)
       {
         out << mean[k].coordinate;
+        if (grid)
+          out << ',' << mean[k].z;
         for (std::size_t q = 0; q < names.size(); ++q)
           {
             double error = 0;

@@ -78,23 +78,25 @@ namespace granulo::dem
           case SceneType::simple_shear: return "simple-shear";
           case SceneType::plane_shear_gravity: return "plane-shear-gravity";
           case SceneType::annular: return "annular";
+          case SceneType::annular_bottom: return "annular-bottom";
           case SceneType::lammps_data: return "lammps-data";
           case SceneType::lammps_dump: return "lammps-dump";
         }
       return "";
     }
 
-    /// Checkpoint layout 4: run magic, layout word, payload size (u64),
+    /// Checkpoint layout 5: run magic, layout word, payload size (u64),
     /// CRC-32 of the payload (u32), 4 zero bytes, payload (simulation
     /// state, profile sums, time series, snapshot list). The layout word is
     /// raised whenever a stored struct changes (layout 1 had no version
     /// word: the simulation's magic followed the run magic directly; layout
     /// 2 had no size and checksum; layout 3 had no offset moments in the
-    /// bin sums). The checksum makes a truncated or
+    /// bin sums, layout 4 no z bounds in them nor lever arms in the wall
+    /// sums). The checksum makes a truncated or
     /// corrupted file fail on restart with a message instead of being
     /// half-read.
     constexpr std::uint64_t run_magic          = 0x4e55524d454447ull;
-    constexpr std::uint64_t run_layout         = 4;
+    constexpr std::uint64_t run_layout         = 5;
     constexpr std::uint64_t simulation_magic_1 = 0x314b434d454447ull;
     constexpr std::size_t   header_size        = 32;
 
@@ -405,7 +407,10 @@ namespace granulo::dem
     const std::int64_t n_samples = first <= n_steps ? (n_steps - first) / interval + 1 : 0;
     const auto         n_segments = static_cast<unsigned int>(std::max<std::int64_t>(
       1, std::min<std::int64_t>(n_samples, std::max(40u, 4 * prm.n_blocks))));
-    ProfileAccumulator                          profile(prm.n_bins, prm.n_blocks, n_segments);
+    // Bins of a sample: the (r, z) grid of the bottom-driven annulus, else
+    // the bins along the gradient.
+    const unsigned int n_bins_total = prm.n_bins * std::max(1u, s.geometry.n_z_bins);
+    ProfileAccumulator profile(n_bins_total, prm.n_blocks, n_segments);
     std::vector<TimeSeriesRow>                  rows;
     std::vector<std::pair<double, std::string>> snapshots;
     if (prm.restart)
@@ -418,7 +423,7 @@ namespace granulo::dem
     else
       rows.push_back(measure(s, prm.n_bins));
 
-    if (profile.n_segments != n_segments || profile.n_bins != prm.n_bins)
+    if (profile.n_segments != n_segments || profile.n_bins != n_bins_total)
       throw core::InputError("Checkpoint/File: " + checkpoint_path(prm) +
                              ": its profile sampling differs from the parameter file's "
                              "(Output/Number of bins, Sample interval, Averaging start, Number of "
@@ -580,7 +585,8 @@ namespace granulo::dem
     // A wall-driven flow (annulus, plane shear) is not homogeneous: its
     // whole-domain mu means nothing, the walls' stress ratios and torques
     // do (below).
-    const bool wall_driven = prm.scene == SceneType::annular || prm.scene == SceneType::plane_shear_gravity;
+    const bool wall_driven = prm.scene == SceneType::annular || prm.scene == SceneType::annular_bottom ||
+                             prm.scene == SceneType::plane_shear_gravity;
     put("P", P);
     if (!wall_driven)
       {
@@ -619,12 +625,12 @@ namespace granulo::dem
         {"normal_stress", [](const WallSums &w) { return w.normal_force / w.area; }},
         {"shear_stress",
          [&](const WallSums &w) {
-           return s.geometry.cylindrical ? std::abs(w.torque) / (w.surface / w.samples) / w.area :
+           return s.geometry.cylindrical ? std::abs(w.torque) / (w.arm / w.samples) / w.area :
                                            std::abs(w.flow_force) / w.area;
          }},
         {"stress_ratio",
          [&](const WallSums &w) {
-           return (s.geometry.cylindrical ? std::abs(w.torque) / (w.surface / w.samples) :
+           return (s.geometry.cylindrical ? std::abs(w.torque) / (w.arm / w.samples) :
                                             std::abs(w.flow_force)) / w.normal_force;
          }},
         {"torque", [](const WallSums &w) { return w.torque / w.samples; }},
@@ -656,8 +662,9 @@ namespace granulo::dem
         j["walls_definitions"] =
           "forces of the grains on the wall's spheres over the window; surface: radius (height) "
           "one sphere radius from the wall's sphere centres towards the grains; normal_stress = "
-          "normal force / surface area; shear_stress = |torque| / (surface radius x area) "
-          "(annulus) or |flow force| / area; stress_ratio = shear / normal stress; torque about "
+          "normal force / surface area; shear_stress = |torque| / (lever arm x area) "
+          "(annulus: the surface radius of a cylinder, 2/3 (b^3 - a^3)/(b^2 - a^2) of a plate "
+          "between the cylinder surfaces a, b) or |flow force| / area; stress_ratio = shear / normal stress; torque about "
           "the axis in N m (annulus); grain_velocity: mass-weighted flow velocity of the grains "
           "touching the wall, wall_velocity: the wall's at those grains, slip = wall - grain";
     }

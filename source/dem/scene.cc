@@ -190,6 +190,29 @@ namespace granulo::dem
           }
     }
 
+    /// A rough annular disc of frozen spheres (diameter d) with centres at
+    /// height z (jitter of a quarter diameter): rings from radius r_lo to
+    /// r_hi at equal spacing of at least d, each with as many spheres as fit
+    /// at spacing d or more, the rings at random phases.
+    void add_rough_disc(Particles &p, double r_lo, double r_hi, double z, double d,
+                        double density, int group, std::mt19937_64 &rng)
+    {
+      const int    n_gaps  = std::max(0, static_cast<int>(std::floor((r_hi - r_lo) / d)));
+      const double spacing = n_gaps > 0 ? (r_hi - r_lo) / n_gaps : 0.0;
+      for (int k = 0; k <= n_gaps; ++k)
+        {
+          const double r     = r_lo + k * spacing;
+          const int    n     = std::max(3, static_cast<int>(std::floor(2 * M_PI * r / d)));
+          const double phase = 2 * M_PI * uniform(rng);
+          for (int a = 0; a < n; ++a)
+            {
+              const double t = phase + 2 * M_PI * a / n;
+              p.add({r * std::cos(t), r * std::sin(t), z + 0.25 * d * (uniform(rng) - 0.5)}, d,
+                    density, 2, group);
+            }
+        }
+    }
+
     void check_box(const Scene &s, const RunParameters &prm, double skin)
     {
       double d_max = 0;
@@ -412,6 +435,77 @@ namespace granulo::dem
             s.bin_span = H;
             break;
           }
+        case SceneType::annular_bottom:
+          {
+            // The thesis cell (Fig. 4.1): grains between stationary rough
+            // cylinders (sphere centres at Inner and Outer radius) on a rough
+            // bottom plate rotating at Omega, under a rough top plate that
+            // carries the confining pressure. Wall spheres of diameter d_S.
+            const auto d = make_diameters(prm, rng);
+            s.mean_diameter = mean(d);
+            const double dw = prm.small_diameter;
+            const double R_in = prm.inner_radius, R_out = prm.outer_radius;
+            if (R_out <= R_in + 4 * d_large)
+              fail(prm, "Annular/Outer radius", "must exceed Inner radius by at least four diameters");
+            // Grains between the cylinder surfaces a and b; fill height at
+            // solid fraction 0.6, and the loose start at the initial one.
+            const double a = R_in + 0.5 * dw, b = R_out - 0.5 * dw;
+            const double area    = M_PI * (b * b - a * a);
+            const double H       = solid_volume(d) / (0.6 * area);
+            const double H_start = solid_volume(d) / (prm.initial_solid_fraction * area);
+            if (H < 2 * (d_large + skin))
+              fail(prm, "Particles/Number of particles",
+                   "annular-bottom fill height " + fmt(H) + " m (from the number of spheres) is "
+                   "smaller than two diameters plus skin");
+            // Bottom plate centres at z = 0 (jitter +- d_w/8), grains from
+            // z_floor, top plate centres at z_top.
+            const double z_floor = 0.5 * dw + 0.125 * dw;
+            const double z_top   = z_floor + H_start + 0.625 * dw;
+            Box &box      = sim.box;
+            box.periodic  = {{false, false, false}};
+            box.lo        = {-R_out - dw, -R_out - dw, -dw};
+            box.length    = {2 * R_out + 2 * dw, 2 * R_out + 2 * dw, z_top + 3 * dw};
+            sim.walls.resize(4);
+            s.inner_wall  = 0;
+            s.outer_wall  = 1;
+            s.bottom_wall = 2;
+            s.top_wall    = 3;
+            s.wall_normal_axis = {1, 1, 2, 2};
+            add_cylinder(sim.particles, box, R_in, dw, prm.density, 0);
+            add_cylinder(sim.particles, box, R_out, dw, prm.density, 1);
+            add_rough_disc(sim.particles, R_in + dw, R_out - dw, 0.0, dw, prm.density, 2, rng);
+            add_rough_disc(sim.particles, R_in + dw, R_out - dw, z_top, dw, prm.density, 3, rng);
+            sim.walls[0].radius = R_in;
+            sim.walls[1].radius = R_out;
+            if (prm.inner_cylinder_with_bottom)
+              {
+                sim.walls[0].motion           = WallGroup::Motion::rotating;
+                sim.walls[0].angular_velocity = prm.bottom_angular_velocity;
+              }
+            WallGroup &bottom       = sim.walls[2];
+            bottom.motion           = WallGroup::Motion::rotating;
+            bottom.angular_velocity = prm.bottom_angular_velocity;
+            WallGroup &top      = sim.walls[3];
+            top.load_controlled = true;
+            top.load_axis       = 2;
+            top.target_pressure = prm.pressure;
+            top.load_area       = area;
+            top.max_speed       = std::sqrt(prm.pressure / prm.density);
+            insert_randomly(sim.particles, box, d, prm.density,
+                            [&](double r, std::size_t) {
+                              const double lo = a + r, hi = b - r;
+                              const double rr = std::sqrt(lo * lo + (hi * hi - lo * lo) * uniform(rng));
+                              const double t  = 2 * M_PI * uniform(rng);
+                              return Vec3{rr * std::cos(t), rr * std::sin(t),
+                                          z_floor + r + (z_top - 0.625 * dw - z_floor - 2 * r) * uniform(rng)};
+                            },
+                            prm);
+            s.geometry          = {true, 1, 0, 0, 0};
+            s.geometry.n_z_bins = prm.n_z_bins;
+            s.bin_span          = H;
+            s.fill_height       = H;
+            break;
+          }
         case SceneType::lammps_data:
           {
             read_lammps_data(prm.data_file, sim.particles, sim.box, prm.frozen_type);
@@ -480,6 +574,7 @@ namespace granulo::dem
             return {(y[0] + r[0]) / n[0], (y[1] - r[1]) / n[1]};
           }
         case SceneType::annular:
+        case SceneType::annular_bottom:
           {
             // Between the cylinders' surfaces (centre radius plus or minus
             // the wall spheres' radius), as above.
@@ -500,6 +595,28 @@ namespace granulo::dem
       }
   }
 
+  std::pair<double, double> profile_z_bounds(const Scene &s)
+  {
+    if (s.type != SceneType::annular_bottom)
+      return {0, 0};
+    // Bottom plate surface: mean centre height plus mean radius of its
+    // spheres; top plate: minus.
+    double z[2] = {0, 0}, r[2] = {0, 0}, n[2] = {0, 0};
+    const auto &p = s.sim.particles;
+    for (std::size_t i = 0; i < p.size(); ++i)
+      {
+        const int g = p.wall_group[i];
+        if (g == s.bottom_wall || g == s.top_wall)
+          {
+            const int k = g == s.bottom_wall ? 0 : 1;
+            z[k] += p.position[i].z;
+            r[k] += p.radius[i];
+            n[k] += 1;
+          }
+      }
+    return {(z[0] + r[0]) / n[0], (z[1] - r[1]) / n[1]};
+  }
+
   double scene_shear_rate(const Scene &s)
   {
     const auto [lo, hi] = profile_bounds(s);
@@ -511,6 +628,9 @@ namespace granulo::dem
           return s.sim.walls[1].velocity.x / (hi - lo);
         case SceneType::annular:
           return s.sim.walls[0].angular_velocity * lo / (hi - lo);
+        case SceneType::annular_bottom:
+          // The bottom plate's speed at mid-gap over the fill height.
+          return s.sim.walls[s.bottom_wall].angular_velocity * 0.5 * (lo + hi) / s.fill_height;
         default:
           return 0;
       }
@@ -524,6 +644,7 @@ namespace granulo::dem
           return s.sim.strain;
         case SceneType::plane_shear_gravity:
         case SceneType::annular:
+        case SceneType::annular_bottom:
           return scene_shear_rate(s) * s.sim.time;
         default:
           return 0;

@@ -7,7 +7,8 @@ granulo_add_plain_gtest(dem_tests
   steady_window_test.cc
   reliability_test.cc
   lammps_io_test.cc
-  wall_bins_test.cc)
+  wall_bins_test.cc
+  annular_bottom_test.cc)
 target_link_libraries(dem_tests granulo_dem granulo_core)
 # The end-to-end tests run the executable (bad input, exit codes).
 add_dependencies(dem_tests granulo)

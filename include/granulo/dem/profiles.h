@@ -15,6 +15,7 @@ namespace granulo::dem
   {
     double samples = 0;
     double lo = 0, hi = 0;   // bin bounds, summed over samples
+    double z_lo = 0, z_hi = 0; // bounds along z of a 2D (r, z) grid, summed
     double bin_volume = 0;   // summed over samples, wall spheres' volume off
     double solid_volume = 0;
     double mass = 0;
@@ -37,7 +38,12 @@ namespace granulo::dem
     void add(const BinSums &o);
   };
 
-  /// Sample the current state into @p n_bins bins between @p lo and @p hi.
+  /// Sample the current state into @p n_bins bins between @p lo and @p hi
+  /// along the gradient; with geometry.n_z_bins > 1 (cylindrical only)
+  /// into an (r, z) grid of n_bins x n_z_bins bins, along z between
+  /// profile_z_bounds(), bin k = k_z * n_bins + k_r. A sphere's volume is
+  /// then split with the product of its fractions in the r and z slices
+  /// (exact marginals, the corners approximate).
   /// Mass, momentum and kinetic stress count in the bin of a sphere's
   /// centre (mobile spheres only), a contact in the bin of its contact
   /// point; the solid volume of a sphere is split among the bins it
@@ -70,6 +76,7 @@ namespace granulo::dem
     double samples = 0;
     double surface = 0;       // radius (annulus) or height of the wall surface facing the grains
     double area = 0;          // its area
+    double arm = 0;           // lever arm of its shear stress about the axis (annulus; plates: 2/3 (b^3 - a^3)/(b^2 - a^2))
     double normal_force = 0;  // along the wall normal pointing away from the grains
     double flow_force = 0;    // along the flow (plane walls)
     double torque = 0;        // about the cell axis (annulus), N m
@@ -92,7 +99,9 @@ namespace granulo::dem
   /// model's (DESIGN section 2):
   /// - P = tr(sigma)/3, the mean pressure (contact + kinetic);
   /// - tau = |sigma_flow,gradient| (|sigma_xy|, |sigma_r theta|), the shear
-  ///   stress of the flow, and mu = tau / P;
+  ///   stress of the flow, and mu = tau / P; on an (r, z) grid
+  ///   tau = |sigma_theta| = sqrt(sigma_r theta^2 + sigma_z theta^2) and
+  ///   gamma_dot = r |grad omega| (DESIGN section 2), both >= 0;
   /// - I = |gamma_dot| d_mean / sqrt(P / rho_p), g = |gamma_dot| / mu;
   /// - further: mu_normal = tau / sigma_gradient,gradient (the ratio to the
   ///   normal stress on the shear planes), tau_bar = sqrt(sigma':sigma'/2)
@@ -101,7 +110,7 @@ namespace granulo::dem
   ///   compression positive).
   struct BinValues
   {
-    double coordinate, phi, velocity[3], fluctuation[3], stress[3][3];
+    double coordinate, z, phi, velocity[3], fluctuation[3], stress[3][3];
     double P, mu, gamma_dot, I, g;
     double tau, tau_bar, mu_normal, N_1, N_2;
     /// Bidisperse: volume fraction of the large species phi_L, its share of
@@ -117,7 +126,7 @@ namespace granulo::dem
   {
     double P, tau, mu, tau_bar, mu_normal, N_1, N_2;
   };
-  StressMeasures stress_measures(const double stress[3][3]);
+  StressMeasures stress_measures(const double stress[3][3], bool two_dimensional = false);
   std::vector<BinValues> evaluate_bins(const std::vector<BinSums> &sums,
                                        const ProfileGeometry     &geometry,
                                        double mean_diameter, double density);

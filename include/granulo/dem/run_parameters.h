@@ -15,6 +15,7 @@ namespace granulo::dem
     simple_shear,
     plane_shear_gravity,
     annular,
+    annular_bottom,
     lammps_data,
     lammps_dump
   };
@@ -77,6 +78,10 @@ namespace granulo::dem
     double inner_radius = 0.02, outer_radius = 0.035, cell_height = 0.012;
     double inner_angular_velocity = 5;
     bool   outer_wall_servo = false;
+    /// annular-bottom: angular velocity of the rough bottom plate.
+    double bottom_angular_velocity = 2;
+    /// annular-bottom: the inner cylinder turns with the bottom plate.
+    bool   inner_cylinder_with_bottom = false;
 
     // LAMMPS interoperability
     std::string         data_file, dump_file, contact_dump_file;
@@ -89,6 +94,8 @@ namespace granulo::dem
     unsigned int  sample_interval = 100, time_series_interval = 100;
     unsigned int  snapshot_interval = 0;
     unsigned int  n_bins = 10, n_blocks = 10;
+    /// annular-bottom: bins along z (the profile is an (r, z) grid).
+    unsigned int  n_z_bins = 1;
     double        averaging_start = 0.5;
     /// Choose the window start by the steadiness test (else: the whole
     /// sampled part from averaging_start, e.g. for early-time transients).

@@ -24,6 +24,9 @@ namespace granulo::dem
     /// one period L higher moves faster by lees_edwards_rate * L along the
     /// flow. Zero otherwise.
     double lees_edwards_rate = 0;
+    /// Bins along z as well (an (r, z) grid, the bottom-driven annulus):
+    /// bin k = k_z * n_r + k_r.
+    unsigned int n_z_bins = 1;
   };
 
   /// A ready-to-run simulation and what the driver needs to measure it.
@@ -45,6 +48,13 @@ namespace granulo::dem
     double fixed_lo = 0, fixed_hi = 0;
     /// Lengths of the periodic directions spanning each bin.
     double bin_span = 0;
+    /// Normal axis of each wall group in the local basis: 1 along the
+    /// gradient (y, r; the default for every wall when empty), 2 along z
+    /// (the plates of the bottom-driven annulus).
+    std::vector<int> wall_normal_axis;
+    /// annular-bottom: the fill height at solid fraction 0.6 (nominal
+    /// shear rate Omega R_mid / height).
+    double fill_height = 0;
     /// LAMMPS dumps: per-atom stress*volume (xx yy zz xy xz yz, LAMMPS sign)
     /// used instead of contact forces, when the dump has it.
     const std::vector<std::array<double, 6>> *atom_stress = nullptr;
@@ -64,8 +74,12 @@ namespace granulo::dem
   /// interaction ranges wide, no initial overlap beyond the tolerance.
   Scene build_scene(const RunParameters &prm);
 
-  /// Profile range along the gradient at the current time.
+  /// Profile range along the gradient at the current time (between the
+  /// wall surfaces next to walls).
   std::pair<double, double> profile_bounds(const Scene &scene);
+  /// Profile range along z of a 2D (r, z) grid: from the bottom plate's
+  /// surface to the top plate's.
+  std::pair<double, double> profile_z_bounds(const Scene &scene);
 
   /// Nominal shear strain and shear rate of the scene.
   double scene_strain(const Scene &scene);
