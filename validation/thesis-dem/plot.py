@@ -1,0 +1,62 @@
+#!/usr/bin/python3
+"""Plot v_theta(r) of every layer of the bottom-driven run (data/layers.csv),
+the Eq. 4.1 fits of the bottom and mid-height layers (output/fit-*/), and
+Eq. 4.1 with the thesis Table 4.1 lambda = 10.1 mm; writes profiles.png and
+results.csv (lambda per layer beside the thesis value)."""
+import csv
+import json
+import math
+import os
+
+import matplotlib
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt
+
+here = os.path.dirname(os.path.abspath(__file__))
+rows = list(csv.DictReader(open(os.path.join(here, "data", "layers.csv"))))
+zs = sorted({float(r["z"]) for r in rows})
+omega, r_in = 10.0, 0.021
+fig, (a, b) = plt.subplots(1, 2, figsize=(10, 4))
+for k, z in enumerate(zs):
+    layer = [r for r in rows if float(r["z"]) == z]
+    r = [float(x["r"]) * 1e3 for x in layer]
+    v = [float(x["v_theta"]) for x in layer]
+    e = [float(x["v_theta_err"]) for x in layer]
+    for ax in (a, b):
+        ax.errorbar(r, v, yerr=e, fmt="o-", ms=3, capsize=2, label="z = %.1f mm" % (z * 1e3))
+results = []
+for name in ("bottom", "mid"):
+    path = os.path.join(here, "output", "fit-%s" % name)
+    if not os.path.exists(os.path.join(path, "fit.json")):
+        results.append(dict(layer=name, lambda_mm=float("nan"), ci_low=float("nan"),
+                            ci_high=float("nan"), holds_to_mm=float("nan"), reduced_chi2=float("nan")))
+        continue
+    fj = json.load(open(os.path.join(path, "fit.json")))
+    p = fj["parameters"]["Shear band width"]
+    results.append(dict(layer=name, lambda_mm=p["value"] * 1e3, ci_low=p["ci95"][0] * 1e3,
+                        ci_high=p["ci95"][1] * 1e3, holds_to_mm=fj["fit_holds"]["to"] * 1e3,
+                        reduced_chi2=fj.get("reduced_chi2", float("nan"))))
+    curve = list(csv.DictReader(open(os.path.join(path, "fit_curve.csv"))))
+    x = [float(c["x"]) * 1e3 for c in curve]
+    y = [float(c["model"]) for c in curve]
+    for ax in (a, b):
+        ax.plot(x, y, "--", label="Eq. 4.1 fit, %s: $\\lambda$ = %.1f mm" % (name, p["value"] * 1e3))
+x = [r_in * 1e3 + 13 * k / 100 for k in range(101)]
+for ax in (a, b):
+    ax.plot(x, [omega * r_in * math.exp(-(xx * 1e-3 - r_in) / 0.0101) for xx in x], "k:",
+            label="Eq. 4.1, thesis $\\lambda$ = 10.1 mm")
+    ax.set_xlabel("r [mm]")
+    ax.set_ylabel("$v_\\theta$ [m/s]")
+b.set_yscale("log")
+a.legend(fontsize=7)
+fig.suptitle("bottom-driven annulus (R = 20-35 mm, bottom at 10 rad/s, P = 10 kPa, $d_L/d_S$ = 1.5)",
+             fontsize=9)
+fig.tight_layout()
+fig.savefig(os.path.join(here, "profiles.png"), dpi=120)
+with open(os.path.join(here, "results.csv"), "w", newline="") as f:
+    w = csv.DictWriter(f, fieldnames=list(results[0]) + ["thesis_lambda_mm"], lineterminator="\n")
+    w.writeheader()
+    for r in results:
+        w.writerow(dict(r, thesis_lambda_mm="10.1 +- 0.8"))
+for r in results:
+    print(r)
