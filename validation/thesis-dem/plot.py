@@ -2,18 +2,26 @@
 """Plot v_theta(r) of every layer of the bottom-driven run (data/layers.csv),
 the Eq. 4.1 fits of the bottom and mid-height layers (output/fit-*/), and
 Eq. 4.1 with the thesis Table 4.1 lambda = 10.1 mm; writes profiles.png and
-results.csv (lambda per layer beside the thesis value)."""
+results.csv (lambda per layer beside the thesis value).
+
+usage: plot.py [VARIANT]   (VARIANT = with-bottom: data/with-bottom/,
+                            output/fit-with-bottom-*/, profiles-with-bottom.png,
+                            results-with-bottom.csv)"""
 import csv
 import json
 import math
 import os
+
+import sys
 
 import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 
 here = os.path.dirname(os.path.abspath(__file__))
-rows = list(csv.DictReader(open(os.path.join(here, "data", "layers.csv"))))
+variant = sys.argv[1] if len(sys.argv) > 1 else ""
+suffix = "-" + variant if variant else ""
+rows = list(csv.DictReader(open(os.path.join(here, "data", variant, "layers.csv"))))
 zs = sorted({float(r["z"]) for r in rows})
 omega, r_in = 10.0, 0.021
 fig, (a, b) = plt.subplots(1, 2, figsize=(10, 4))
@@ -26,7 +34,7 @@ for k, z in enumerate(zs):
         ax.errorbar(r, v, yerr=e, fmt="o-", ms=3, capsize=2, label="z = %.1f mm" % (z * 1e3))
 results = []
 for name in ("bottom", "mid"):
-    path = os.path.join(here, "output", "fit-%s" % name)
+    path = os.path.join(here, "output", "fit%s-%s" % (suffix, name))
     if not os.path.exists(os.path.join(path, "fit.json")):
         results.append(dict(layer=name, lambda_mm=float("nan"), ci_low=float("nan"),
                             ci_high=float("nan"), holds_to_mm=float("nan"), reduced_chi2=float("nan")))
@@ -49,11 +57,11 @@ for ax in (a, b):
     ax.set_ylabel("$v_\\theta$ [m/s]")
 b.set_yscale("log")
 a.legend(fontsize=7)
-fig.suptitle("bottom-driven annulus (R = 20-35 mm, bottom at 10 rad/s, P = 10 kPa, $d_L/d_S$ = 1.5)",
-             fontsize=9)
+fig.suptitle("bottom-driven annulus (R = 20-35 mm, bottom%s at 10 rad/s, P = 10 kPa on the top plate, $d_L/d_S$ = 1.5)"
+             % (" and inner cylinder" if variant else ""), fontsize=9)
 fig.tight_layout()
-fig.savefig(os.path.join(here, "profiles.png"), dpi=120)
-with open(os.path.join(here, "results.csv"), "w", newline="") as f:
+fig.savefig(os.path.join(here, "profiles%s.png" % suffix), dpi=120)
+with open(os.path.join(here, "results%s.csv" % suffix), "w", newline="") as f:
     w = csv.DictWriter(f, fieldnames=list(results[0]) + ["thesis_lambda_mm"], lineterminator="\n")
     w.writeheader()
     for r in results:

@@ -28,3 +28,4 @@ for layer in bottom mid; do
     --set "Output/Directory=output/fit-$layer" || echo "($layer: no fit, see above)"
 done
 /usr/bin/python3 plot.py
+# The variant with the inner cylinder turning with the bottom: README.md.
