@@ -85,8 +85,9 @@ endif()
 # AddressSanitizer and UndefinedBehaviorSanitizer, every report fatal (so
 # a report fails its test). -DGRANULO_FUZZ=ON (clang++ only) also links the
 # harnesses of tests/fuzz with libFuzzer. deal.II itself is not
-# instrumented; its leaks at exit are not ours (tests run with
-# detect_leaks=0, see tests/CMakeLists.txt).
+# instrumented. LeakSanitizer stays on (ASan's default): the parts of the
+# suite run under it so far reported no leak (README, "Sanitizers and
+# fuzzing").
 option(GRANULO_SANITIZE "Build with -fsanitize=address,undefined" OFF)
 option(GRANULO_FUZZ "Link tests/fuzz with libFuzzer (clang++; implies GRANULO_SANITIZE)" OFF)
 if(GRANULO_FUZZ)

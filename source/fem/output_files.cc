@@ -43,6 +43,8 @@ namespace granulo::fem::output_files
           mu[walls[0].first] = solver.point_values(dealii::Point<1>(a)).mu;
           mu[walls[1].first] = solver.point_values(dealii::Point<1>(b)).mu;
         }
+      else if (solver.parameters().geometry.type == GeometryParameters::Type::mesh_file)
+        return mu; // the walls of a mesh have no fixed sampling points (README)
       else
         {
           const auto  &g = solver.parameters().geometry;

@@ -1,5 +1,7 @@
+#include <deal.II/base/exceptions.h>
 #include <deal.II/base/parameter_handler.h>
 
+#include <granulo/core/input_error.h>
 #include <granulo/core/parameter_io.h>
 #include <granulo/fem/problem_parameters.h>
 
@@ -406,6 +408,7 @@ namespace granulo::fem
 
   void ProblemParameters::parse_parameters(dealii::ParameterHandler &prm,
                                            const std::string &filename)
+  try
   {
     dimension = prm.get_integer("Dimension");
     coordinate_system = prm.get("Coordinate system") == "cartesian" ?
@@ -459,5 +462,14 @@ namespace granulo::fem
             "or Pressure floor > 0 (or, with gravity and a free surface, "
             "Free surface surcharge > 0)");
     check_consistency(*this, filename);
+  }
+  catch (const dealii::ExceptionBase &e)
+  {
+    // A value its pattern accepted but deal.II's reader refuses (a
+    // Double entry "5.2" followed by vertical tabs; found by
+    // fuzz_set_override): one line instead of deal.II's banner.
+    std::ostringstream s;
+    e.print_info(s);
+    throw core::InputError(filename + ": a value could not be read: " + core::one_line(s.str()));
   }
 } // namespace granulo::fem

@@ -52,7 +52,7 @@ expect_error "bottom not at z = 0" "its lowest point is at z = 0.01 m" \
   solve "$base" --set "$(mesh "$meshes/raised.msh")" --set Output/Directory=out
 expect_error "tag without a condition" "$mf: tag 'top' of '.*annulus.msh' has no condition" \
   solve "$base" --set "$mf/Traction-free boundaries=" --set Output/Directory=out
-expect_error "condition naming a missing tag" "$mf/Walls: 'lid' is not a physical tag on the boundary of '.*annulus.msh' (tags: bottom, inner, outer, top)" \
+expect_error "condition naming a missing tag" "$mf/Walls: 'lid' is not a physical tag on the boundary of '.*annulus.msh' (tags: inner, outer, bottom, top)" \
   solve "$base" --set "$mf/Walls=inner: 1, outer: 0, bottom: 0, lid: 0" --set Output/Directory=out
 expect_error "missing tag among the free boundaries" "$mf/Traction-free boundaries: 'surface' is not a physical tag" \
   solve "$base" --set "$mf/Traction-free boundaries=top, surface" --set Output/Directory=out

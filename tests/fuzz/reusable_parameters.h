@@ -42,8 +42,12 @@ namespace granulo::fuzz
       return out.str();
     }();
     // deal.II's parse_input rewinds its subsection stack when a line fails,
-    // and core::apply_override leaves every subsection it entered, so the
-    // handler is at the top level here.
+    // and core::apply_override leaves every subsection it entered, but a
+    // get_double() that throws inside ProblemParameters::parse_parameters
+    // leaves the handler in that subsection: back to the top level, which
+    // alone holds a subsection "Output".
+    while (!prm.subsection_path_exists({"Output"}))
+      prm.leave_subsection();
     std::istringstream in(defaults);
     prm.parse_input(in, "defaults");
     return prm;
