@@ -6,7 +6,8 @@ set -euo pipefail
 cd "$(dirname "$0")"
 
 packages="cmake g++ make libdeal.ii-dev libgtest-dev googletest nlohmann-json3-dev
-          libeigen3-dev libboost-dev ccache bc python3-numpy python3-scipy python3-matplotlib"
+          libeigen3-dev libboost-dev ccache bc python3-numpy python3-scipy python3-matplotlib
+          openmpi-bin"
 missing=""
 for p in $packages; do
   dpkg -s "$p" > /dev/null 2>&1 || missing="$missing $p"

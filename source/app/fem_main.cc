@@ -3,6 +3,7 @@
 // and 150 MiB before main). The `granulo` executable starts it for these
 // commands only (source/app/main.cc); it takes the same arguments.
 
+#include <deal.II/base/mpi.h>
 #include <deal.II/base/parameter_handler.h>
 
 #include <granulo/core/command.h>
@@ -11,6 +12,8 @@
 #include <granulo/fem/commands.h>
 
 #include <csignal>
+#include <cstdlib>
+#include <memory>
 #include <iostream>
 #include <string>
 #include <vector>
@@ -36,6 +39,21 @@ int main(int argc, char **argv)
 {
   // See main.cc: a write past ulimit -f fails with EFBIG, reported.
   std::signal(SIGXFSZ, SIG_IGN);
+  // MPI (and p4est, Trilinos) for the distributed 2D solver, when started
+  // by an MPI launcher (mpirun -np N granulo ...: `granulo` execs this
+  // executable in place, so the launcher's environment is ours). A serial
+  // run does not initialise MPI: Open MPI's singleton start runs a PMIx
+  // server that needs shared-memory files (it fails under ulimit -f) and
+  // costs start-up time. The arguments are not handed on, so that no
+  // library reads granulo's options as its own.
+  const bool under_mpi_launcher = std::getenv("OMPI_COMM_WORLD_SIZE") ||
+                                  std::getenv("PMIX_RANK") ||
+                                  std::getenv("PMI_RANK");
+  int  mpi_argc = 1;
+  std::unique_ptr<dealii::Utilities::MPI::MPI_InitFinalize> mpi;
+  if (under_mpi_launcher)
+    mpi = std::make_unique<dealii::Utilities::MPI::MPI_InitFinalize>(mpi_argc,
+                                                                     argv, 1);
   const std::vector<std::string> args(argv + 1, argv + argc);
   const auto                     commands = fem_commands();
   const auto find = [&](const std::string &name) -> const granulo::core::Command * {

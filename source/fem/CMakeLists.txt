@@ -7,6 +7,11 @@ add_library(granulo_fem STATIC
   problem_parameters.cc
   physics.cc
   discrete_problem.cc
+  mesh_refinement_parameters.cc
+  mesh_refinement.cc
+  parallel_parameters.cc
+  distributed_problem.cc
+  distributed_postprocessing.cc
   nonlinear/solve_report.cc
   nonlinear/newton.cc
   nonlinear/fluidity_predictor.cc

@@ -9,6 +9,7 @@
 #include <deal.II/lac/dynamic_sparsity_pattern.h>
 #include <deal.II/lac/sparse_direct.h>
 
+#include <deal.II/numerics/solution_transfer.h>
 #include <deal.II/numerics/vector_tools.h>
 
 #include <granulo/fem/banded_lu.h>
@@ -29,6 +30,9 @@ namespace granulo::fem
     : params(parameters)
     , physics(physics)
     , scene(scene)
+    // at most one level between cells that share a vertex (adaptive
+    // refinement; no effect on the meshes of the scenes as made)
+    , triangulation(Triangulation<dim>::limit_level_difference_at_vertices)
   {}
 
   template <int dim>
@@ -74,7 +78,12 @@ namespace granulo::fem
   void DiscreteProblem<dim>::setup()
   {
     scene.make_grid(triangulation);
+    setup_dofs();
+  }
 
+  template <int dim>
+  void DiscreteProblem<dim>::setup_dofs()
+  {
     const unsigned int n_components = nonlocal() ? 2 : 1;
     finite_element = std::make_unique<FESystem<dim>>(
       FE_Q<dim>(params.discretization.degree), n_components);
@@ -83,7 +92,14 @@ namespace granulo::fem
     dof_handler.distribute_dofs(fe);
 
     const FEValuesExtractors::Scalar omega(omega_component);
+    hanging_node_constraints.clear();
+    DoFTools::make_hanging_node_constraints(dof_handler,
+                                            hanging_node_constraints);
+    hanging_node_constraints.close();
+    // Hanging nodes first: a hanging node on a wall keeps its hanging-node
+    // constraint (its masters carry the wall values).
     update_constraints.clear();
+    update_constraints.merge(hanging_node_constraints);
     for (const auto &w : scene.walls())
       {
         DoFTools::make_zero_boundary_constraints(dof_handler, w.second,
@@ -121,7 +137,12 @@ namespace granulo::fem
       }
 
     DynamicSparsityPattern dsp(dof_handler.n_dofs());
-    DoFTools::make_sparsity_pattern(dof_handler, dsp);
+    if (hanging_node_constraints.n_constraints() == 0)
+      DoFTools::make_sparsity_pattern(dof_handler, dsp);
+    else
+      // the couplings of the masters of hanging nodes
+      DoFTools::make_sparsity_pattern(dof_handler, dsp, update_constraints,
+                                      /*keep_constrained_dofs=*/true);
     sparsity_pattern.copy_from(dsp);
     system_matrix.reinit(sparsity_pattern);
     // 1D: the cell-wise numbering gives a narrow band (about two cells'
@@ -171,6 +192,21 @@ namespace granulo::fem
         for (const auto &bv : boundary_values)
           u[bv.first] = bv.second;
       }
+    // hanging nodes on the walls (and inside) follow their masters
+    hanging_node_constraints.distribute(u);
+  }
+
+  template <int dim>
+  void DiscreteProblem<dim>::refine_marked_cells()
+  {
+    SolutionTransfer<dim, VectorType> transfer(dof_handler);
+    triangulation.prepare_coarsening_and_refinement();
+    transfer.prepare_for_coarsening_and_refinement(current);
+    triangulation.execute_coarsening_and_refinement();
+    const VectorType old = current;
+    setup_dofs();
+    transfer.interpolate(old, current);
+    apply_boundary_values(current);
   }
 
   template <int dim>

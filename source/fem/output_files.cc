@@ -122,6 +122,18 @@ namespace granulo::fem::output_files
         pressure["surcharge_phi_rho_s_g_d"] =
           physics.surcharge() > 0 ? p.loading.surcharge : 0.;
         summary["pressure"] = pressure;
+        nlohmann::json mesh;
+        mesh["refinement"] =
+          p.mesh_refinement.adaptive() ? "adaptive" : "fixed";
+        mesh["cycles"] = nlohmann::json::array();
+        for (const auto &c : report.mesh_cycles)
+          mesh["cycles"].push_back(
+            {{"n_cells", c.n_cells},
+             {"n_dofs", c.n_dofs},
+             {"newton_iterations", c.iterations},
+             {"from_previous_mesh", c.from_previous_mesh},
+             {"wall_time_s", c.wall_time_s}});
+        summary["mesh"] = mesh;
         summary["junction_ramp_width_m"] =
           p.boundary.junction_ramp_width * p.material.grain_diameter;
       }

@@ -7,6 +7,8 @@
 
 #include <deal.II/lac/affine_constraints.h>
 #include <deal.II/lac/sparse_matrix.h>
+#include <deal.II/lac/trilinos_sparse_matrix.h>
+#include <deal.II/lac/trilinos_vector.h>
 #include <deal.II/lac/vector.h>
 
 #include <granulo/fem/physics.h>
@@ -327,4 +329,12 @@ namespace granulo::fem
                                      SparseMatrix<double> *,
                                      Vector<double> &,
                                      const Vector<double> *) const;
+  // the distributed 2D problem (DistributedProblem)
+  template void Physics<2>::assemble(const DoFHandler<2> &,
+                                     const FiniteElement<2> &,
+                                     const TrilinosWrappers::MPI::Vector &,
+                                     const AffineConstraints<double> *,
+                                     TrilinosWrappers::SparseMatrix *,
+                                     TrilinosWrappers::MPI::Vector &,
+                                     const TrilinosWrappers::MPI::Vector *) const;
 } // namespace granulo::fem

@@ -10,6 +10,7 @@
 #include <deal.II/numerics/vector_tools.h>
 
 #include <granulo/core/output_directory.h>
+#include <granulo/fem/derived_fields.h>
 #include <granulo/fem/postprocessing.h>
 
 #include <algorithm>
@@ -26,8 +27,14 @@ namespace granulo::fem::postprocessing
     const auto &params = problem.parameters();
     const auto &fe     = problem.fe();
     Vector<double> R(problem.dofs().n_dofs());
+    // On a refined mesh the residual of a hanging node belongs to its
+    // masters (some of them on a wall): it is condensed with the
+    // hanging-node constraints alone, so that the free dofs' residual is the
+    // one Newton drove to zero and the walls get the rest.
+    const auto &hanging = problem.iterate_constraints();
     problem.physics_of().template assemble<SparseMatrix<double>>(
-      problem.dofs(), fe, problem.solution(), nullptr, nullptr, R);
+      problem.dofs(), fe, problem.solution(),
+      hanging.n_constraints() > 0 ? &hanging : nullptr, nullptr, R);
     const FEValuesExtractors::Scalar omega(omega_component);
     const double factor =
       params.coordinate_system == CoordinateSystem::axisymmetric ? 2. * M_PI :
@@ -143,66 +150,6 @@ namespace granulo::fem::postprocessing
     return result;
   }
 
-  namespace
-  {
-    /// The derived fields of every output point: omega (absolute), v_theta
-    /// (or v_x), g, mu, I, P, gamma_dot, phi.
-    template <int dim>
-    class DerivedFields : public DataPostprocessor<dim>
-    {
-    public:
-      DerivedFields(const DiscreteProblem<dim> &problem)
-        : problem(problem)
-      {}
-
-      void evaluate_vector_field(
-        const DataPostprocessorInputs::Vector<dim> &inputs,
-        std::vector<Vector<double>> &computed) const override
-      {
-        for (unsigned int q = 0; q < inputs.solution_values.size(); ++q)
-          {
-            const auto v = problem.physics_of().derive(
-              inputs.evaluation_points[q],
-              inputs.solution_values[q][omega_component] +
-                problem.rigid_velocity(),
-              inputs.solution_gradients[q][omega_component],
-              problem.nonlocal() ? inputs.solution_values[q][h_component] : 0.);
-            computed[q][0] = v.omega;
-            computed[q][1] = v.velocity;
-            computed[q][2] = v.g;
-            computed[q][3] = v.mu;
-            computed[q][4] = v.I;
-            computed[q][5] = v.P;
-            computed[q][6] = v.gamma_dot;
-            computed[q][7] = v.phi;
-          }
-      }
-
-      std::vector<std::string> get_names() const override
-      {
-        const bool axisymmetric = problem.parameters().coordinate_system ==
-                                  CoordinateSystem::axisymmetric;
-        return {axisymmetric ? "omega" : "v_x_unknown",
-                axisymmetric ? "v_theta" : "v_x",
-                "g", "mu", "I", "P", "gamma_dot", "phi"};
-      }
-
-      std::vector<DataComponentInterpretation::DataComponentInterpretation>
-      get_data_component_interpretation() const override
-      {
-        return std::vector<DataComponentInterpretation::DataComponentInterpretation>(
-          8, DataComponentInterpretation::component_is_scalar);
-      }
-
-      UpdateFlags get_needed_update_flags() const override
-      {
-        return update_values | update_gradients | update_quadrature_points;
-      }
-
-    private:
-      const DiscreteProblem<dim> &problem;
-    };
-  } // namespace
 
   template <int dim>
   void write_vtu(const DiscreteProblem<dim> &problem, const std::string &directory)
@@ -214,7 +161,7 @@ namespace granulo::fem::postprocessing
     if (problem.nonlocal())
       names.push_back("log_g");
     data_out.add_data_vector(problem.solution(), names);
-    const DerivedFields<dim> derived(problem);
+    const DerivedFields<dim, DiscreteProblem<dim>> derived(problem);
     data_out.add_data_vector(problem.solution(), derived);
     // refinement level of every cell
     Vector<float> level(problem.dofs().get_triangulation().n_active_cells());

@@ -394,7 +394,9 @@ namespace granulo::fem
     BoundaryParameters::declare_parameters(prm);
     Rheology::declare_parameters(prm);
     DiscretizationParameters::declare_parameters(prm);
+    MeshRefinementParameters::declare_parameters(prm);
     NonlinearSolverParameters::declare_parameters(prm);
+    ParallelParameters::declare_parameters(prm);
     prm.enter_subsection("Output");
     prm.declare_entry("Directory", "output", dealii::Patterns::DirectoryName(),
                       "Directory for parameters.prm, profile.csv, "
@@ -416,7 +418,9 @@ namespace granulo::fem
     boundary.parse_parameters(prm, filename);
     rheology.parse_parameters(prm, filename);
     discretization.parse_parameters(prm, filename);
+    mesh_refinement.parse_parameters(prm, filename);
     solver.parse_parameters(prm, filename);
+    parallel.parse_parameters(prm, filename);
     prm.enter_subsection("Output");
     output_directory = prm.get("Directory");
     prm.leave_subsection();
@@ -440,6 +444,8 @@ namespace granulo::fem
             "Geometry/Type", "plane shear needs Dimension = 1");
     require(geometry.type != Type::mesh_file, filename, "Geometry/Type",
             "mesh file is not available in this version");
+    require(dimension == 2 || !mesh_refinement.adaptive(), filename,
+            "Mesh refinement/Type", "adaptive refinement needs Dimension = 2");
     if (dimension == 2)
       require(geometry.height > 0, filename, "Geometry/Height",
               "the fill height must be > 0");

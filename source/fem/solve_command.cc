@@ -1,3 +1,4 @@
+#include <deal.II/base/mpi.h>
 #include <deal.II/base/parameter_handler.h>
 
 #include <granulo/core/input_error.h>
@@ -9,6 +10,8 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <filesystem>
+#include <memory>
 #include <fstream>
 #include <iomanip>
 #include <iostream>
@@ -17,13 +20,71 @@ namespace granulo::fem
 {
   namespace
   {
+    /// Process 0 of a distributed run writes the results; the others
+    /// print nothing (their std::cout is silenced while they run).
+    class SilenceOtherProcesses
+    {
+    public:
+      explicit SilenceOtherProcesses(const bool silent)
+      {
+        if (silent)
+          saved = std::cout.rdbuf(nullptr);
+      }
+      ~SilenceOtherProcesses()
+      {
+        if (saved)
+          std::cout.rdbuf(saved);
+      }
+
+    private:
+      std::streambuf *saved = nullptr;
+    };
+
     template <int dim>
     int run_solve(const ProblemParameters  &p,
                   dealii::ParameterHandler &prm,
                   const std::string        &prm_file)
     {
-      core::StagedOutputDirectory output(p.output_directory);
-      SteadySolver<dim>           solver(p);
+      const bool mpi = dealii::Utilities::MPI::job_supports_mpi() &&
+                       dealii::Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD) > 1;
+      if (dim == 1 && mpi)
+        throw core::InputError(
+          prm_file + ": Dimension = 1 is solved serially: run granulo solve "
+                     "without mpirun (the distributed solver is 2D)");
+      SteadySolver<dim> solver(p);
+      const bool        parallel = solver.distributed();
+      const bool        root =
+        !parallel ||
+        dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0;
+      const SilenceOtherProcesses silence(!root);
+
+      // The output folder is checked, made and committed by process 0; the
+      // others learn its staging path (for their part of the VTU) or its
+      // error, so that every process stops with the same message.
+      std::unique_ptr<core::StagedOutputDirectory> staged;
+      std::string                                  staging, error;
+      if (root)
+        try
+          {
+            staged  = std::make_unique<core::StagedOutputDirectory>(
+              p.output_directory);
+            staging = staged->file("");
+          }
+        catch (const core::InputError &e)
+          {
+            error = e.what();
+          }
+      if (parallel)
+        {
+          error   = dealii::Utilities::MPI::broadcast(MPI_COMM_WORLD, error, 0);
+          staging = dealii::Utilities::MPI::broadcast(MPI_COMM_WORLD, staging, 0);
+        }
+      if (!error.empty())
+        throw core::InputError(error);
+      const auto file = [&](const std::string &name) {
+        return (std::filesystem::path(staging) / name).string();
+      };
+
       solver.setup();
       std::cout << "granulo solve " << prm_file << ": " << dim << "D "
                 << (p.coordinate_system == CoordinateSystem::axisymmetric ?
@@ -32,7 +93,12 @@ namespace granulo::fem
                 << ", " << p.rheology.model_name() << " model, "
                 << p.rheology.law_name() << " law, degree "
                 << p.discretization.degree << ", " << solver.n_dofs()
-                << " unknowns" << std::endl;
+                << " unknowns";
+      if (parallel)
+        std::cout << ", distributed over "
+                  << dealii::Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD)
+                  << " MPI processes";
+      std::cout << std::endl;
       const SolveReport report = solver.solve();
       if (!report.converged)
         throw core::SolveError(prm_file + ": " + report.failure_reason +
@@ -43,19 +109,22 @@ namespace granulo::fem
       const auto           loads   = solver.wall_loads();
       const nlohmann::json summary = output_files::summary(solver, report);
 
-      {
-        std::ofstream out(output.file("parameters.prm"));
-        prm.print_parameters(out, dealii::ParameterHandler::OutputStyle::PRM);
-        core::close_checked(out, output.file("parameters.prm"));
-      }
-      output_files::write_profile_csv(output.file("profile.csv"),
-                                      solver.profile(), axisymmetric);
+      // Every process takes part in the post-processing (it is collective
+      // on a distributed mesh); process 0 writes the files.
+      if (root)
+        {
+          std::ofstream out(file("parameters.prm"));
+          prm.print_parameters(out, dealii::ParameterHandler::OutputStyle::PRM);
+          core::close_checked(out, file("parameters.prm"));
+        }
+      const auto top = solver.profile();
+      if (root)
+        output_files::write_profile_csv(file("profile.csv"), top, axisymmetric);
       if constexpr (dim == 2)
         {
           // radial profiles one grain above the bottom and at mid-height, at
           // the radii of the top profile
-          const auto  &g   = p.geometry;
-          const auto   top = solver.profile();
+          const auto  &g = p.geometry;
           const double z_bottom =
             std::min(p.material.grain_diameter, 0.5 * g.height);
           for (const auto &[name, z] :
@@ -71,21 +140,27 @@ namespace granulo::fem
                   values.push_back(
                     solver.point_values(dealii::Point<2>(r, z)));
                 }
-              output_files::write_profile_csv(output.file(name), values,
-                                              axisymmetric);
+              if (root)
+                output_files::write_profile_csv(file(name), values,
+                                                axisymmetric);
             }
-          solver.write_vtu(output.file(""));
+          solver.write_vtu(staging);
         }
-      {
-        std::ofstream out(output.file("summary.json"));
-        out << summary.dump(2) << '\n';
-        core::close_checked(out, output.file("summary.json"));
-      }
-      output.commit();
+      if (root)
+        {
+          std::ofstream out(file("summary.json"));
+          out << summary.dump(2) << '\n';
+          core::close_checked(out, file("summary.json"));
+          staged->commit();
+        }
+      if (parallel)
+        // no process reports success before the results are in place
+        MPI_Barrier(MPI_COMM_WORLD);
 
       std::cout << "converged in " << report.iterations << " iterations, "
                 << std::defaultfloat << std::setprecision(4)
-                << report.wall_time_s << " s; results in " << output.target()
+                << report.wall_time_s << " s; results in "
+                << (staged ? staged->target() : p.output_directory)
                 << std::endl;
       for (const auto &l : loads)
         std::cout << "  " << (axisymmetric ? "torque" : "wall shear stress")

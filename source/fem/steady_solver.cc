@@ -1,7 +1,14 @@
+#include <deal.II/base/mpi.h>
 #include <deal.II/base/timer.h>
 
+#include <deal.II/grid/tria.h>
+
+#include <granulo/core/input_error.h>
 #include <granulo/fem/continuation.h>
 #include <granulo/fem/discrete_problem.h>
+#include <granulo/fem/distributed_postprocessing.h>
+#include <granulo/fem/distributed_problem.h>
+#include <granulo/fem/mesh_refinement.h>
 #include <granulo/fem/newton.h>
 #include <granulo/fem/picard.h>
 #include <granulo/fem/postprocessing.h>
@@ -16,20 +23,81 @@ namespace granulo::fem
 {
   using namespace dealii;
 
+  namespace
+  {
+    /// 2D on more than one MPI process, or when asked for: the distributed
+    /// problem.
+    bool use_distributed_mesh(const ProblemParameters &p)
+    {
+      if (p.dimension != 2)
+        return false;
+      const bool mpi = Utilities::MPI::job_supports_mpi();
+      if (p.parallel.always_distributed && !mpi)
+        throw core::InputError(
+          "Parallel/Distributed mesh = always needs MPI: start granulo with "
+          "mpirun (mpirun -np 1 granulo solve ... for one process)");
+      if (p.parallel.always_distributed)
+        return true;
+      return mpi && Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD) > 1;
+    }
+
+    /// The distributed problem behind a NonlinearProblem (2D only).
+    DistributedProblem<2> &as_distributed(NonlinearProblem &p)
+    {
+      return static_cast<DistributedProblem<2> &>(p);
+    }
+    const DistributedProblem<2> &as_distributed(const NonlinearProblem &p)
+    {
+      return static_cast<const DistributedProblem<2> &>(p);
+    }
+  } // namespace
+
   template <int dim>
   SteadySolver<dim>::SteadySolver(const ProblemParameters &parameters)
     : params(parameters)
     , scene(make_scene<dim>(params))
     , physics(std::make_unique<Physics<dim>>(params))
-    , problem(std::make_unique<DiscreteProblem<dim>>(params, *physics, *scene))
-  {}
+  {
+    if constexpr (dim == 2)
+      if (use_distributed_mesh(params))
+        {
+          distributed_problem = std::make_unique<DistributedProblem<2>>(
+            params, *physics, *scene, MPI_COMM_WORLD);
+          return;
+        }
+    problem = std::make_unique<DiscreteProblem<dim>>(params, *physics, *scene);
+  }
 
   template <int dim>
   SteadySolver<dim>::~SteadySolver() = default;
 
   template <int dim>
+  NonlinearProblem &SteadySolver<dim>::nonlinear_problem()
+  {
+    if (distributed_problem)
+      return *distributed_problem;
+    return *problem;
+  }
+
+  template <int dim>
+  void SteadySolver<dim>::reset_linear_solves()
+  {
+    if (distributed_problem)
+      as_distributed(*distributed_problem).reset_linear_solves();
+    else
+      problem->reset_linear_solves();
+  }
+
+  template <int dim>
   void SteadySolver<dim>::setup()
   {
+    if constexpr (dim == 2)
+      if (distributed_problem)
+        {
+          as_distributed(*distributed_problem).setup();
+          distributed_problem->set_initial_guess();
+          return;
+        }
     problem->setup();
     problem->set_initial_guess();
   }
@@ -37,13 +105,26 @@ namespace granulo::fem
   template <int dim>
   unsigned int SteadySolver<dim>::n_dofs() const
   {
+    if (distributed_problem)
+      return as_distributed(*distributed_problem).dofs().n_dofs();
     return problem->dofs().n_dofs();
+  }
+
+  template <int dim>
+  unsigned int SteadySolver<dim>::n_cells() const
+  {
+    if (distributed_problem)
+      return as_distributed(*distributed_problem)
+        .dofs()
+        .get_triangulation()
+        .n_global_active_cells();
+    return problem->dofs().get_triangulation().n_active_cells();
   }
 
   template <int dim>
   Vector<double> &SteadySolver<dim>::solution_vector()
   {
-    return problem->solution();
+    return nonlinear_problem().solution();
   }
 
   template <int dim>
@@ -84,32 +165,117 @@ namespace granulo::fem
   template <int dim>
   SolveReport SteadySolver<dim>::solve()
   {
+    if (dim == 2 && params.mesh_refinement.adaptive())
+      return solve_adaptively();
+    return solve_on_current_mesh();
+  }
+
+  template <int dim>
+  SolveReport SteadySolver<dim>::solve_adaptively()
+  {
+    // Each mesh starts from the solution of the one before, carried over by
+    // SolutionTransfer: Newton then needs a few iterations, instead of the
+    // continuation from the initial guess that the first (coarse) mesh
+    // needs. If Newton fails from it, the configured strategy is run from
+    // the initial guess on that mesh.
+    Timer               timer;
+    const auto         &refinement = params.mesh_refinement;
+    const auto         &sp         = params.solver;
+    SolveReport         total      = solve_on_current_mesh();
+    NonlinearProblem   &nl         = nonlinear_problem();
+    const auto          record     = [&](const SolveReport &r, const bool carried) {
+      MeshCycle c;
+      c.n_cells            = n_cells();
+      c.n_dofs             = n_dofs();
+      c.iterations         = r.iterations;
+      c.from_previous_mesh = carried;
+      c.wall_time_s        = r.wall_time_s;
+      total.mesh_cycles.push_back(c);
+    };
+    record(total, false);
+    unsigned int linear_solves = total.linear_solves;
+    for (unsigned int cycle = 0;
+         cycle < refinement.cycles && total.converged; ++cycle)
+      {
+        bool refined = false;
+        if constexpr (dim == 2)
+          refined = distributed_problem ?
+                      mesh_refinement::refine(as_distributed(nl), refinement) :
+                      mesh_refinement::refine(*problem, refinement);
+        if (!refined)
+          break; // the cell budget is reached
+        if (nl.verbose())
+          std::cout << "  refinement cycle " << cycle + 1 << ": " << n_cells()
+                    << " cells, " << n_dofs() << " unknowns" << std::endl;
+        Timer cycle_timer;
+        reset_linear_solves();
+        SolveReport r = newton::iterate(nl, sp.tolerance,
+                                        sp.max_iterations, true);
+        r.wall_time_s   = cycle_timer.wall_time();
+        bool carried    = true;
+        linear_solves += nl.linear_solves();
+        if (!r.converged)
+          {
+            if (nl.verbose())
+              std::cout << "  Newton from the carried-over solution failed ("
+                        << r.failure_reason
+                        << "); the configured strategy from the initial guess"
+                        << std::endl;
+            append_stage(total, r);
+            nl.set_initial_guess();
+            r       = solve_on_current_mesh();
+            carried = false;
+            linear_solves += r.linear_solves;
+          }
+        append_stage(total, r);
+        total.converged      = r.converged;
+        total.failure_reason = r.failure_reason;
+        record(r, carried);
+      }
+    if (total.converged && physics->hit_jop_cap)
+      {
+        total.converged = false;
+        total.failure_reason =
+          "the stress ratio reached the Jop cap just below mu_2 on a refined "
+          "mesh: the imposed wall speed needs mu >= mu_2 (reduce the speed or "
+          "raise mu_2)";
+      }
+    total.linear_solves = linear_solves;
+    total.wall_time_s   = timer.wall_time();
+    return total;
+  }
+
+  template <int dim>
+  SolveReport SteadySolver<dim>::solve_on_current_mesh()
+  {
     Timer timer;
-    problem->reset_linear_solves();
-    auto                &solution = problem->solution();
+    reset_linear_solves();
+    NonlinearProblem    &nl       = nonlinear_problem();
+    auto                &solution = nl.solution();
     const auto          &sp       = params.solver;
     SolveReport          report;
     const Vector<double> plain_guess = solution;
     unsigned int         evaluations = 0;
     const bool           shot =
-      nonlocal() && sp.shooting && shoot_stress_level(*problem, evaluations);
+      problem && nonlocal() && sp.shooting &&
+      shoot_stress_level(*problem, evaluations);
     if (!shot)
       solution = plain_guess;
     bool fell_back = false;
     if (!nonlocal())
-      report = continuation::solve_local(*problem, sp,
+      report = continuation::solve_local(nl, sp,
                                          params.rheology.local_regularisation);
     else if (sp.method == NonlinearSolverParameters::Method::picard)
-      report = picard::solve(*problem, sp);
+      report = picard::solve(nl, sp);
     else if (shot)
       {
         // From the shot state Newton needs 2-8 iterations; a stage's budget,
         // then the continuation from the plain initial guess.
-        report = newton::iterate(*problem, sp.tolerance,
+        report = newton::iterate(nl, sp.tolerance,
                                  std::min(sp.max_iterations, 30u), true);
         if (!report.converged && report.iterations < sp.max_iterations)
           {
-            if (sp.verbose)
+            if (nl.verbose())
               std::cout << "  Newton from the shooting state failed ("
                         << report.failure_reason
                         << "); continuation from the initial guess" << std::endl;
@@ -118,7 +284,7 @@ namespace granulo::fem
             NonlinearSolverParameters remaining = sp;
             remaining.max_iterations -= report.iterations;
             const SolveReport fallback = continuation::solve_nonlocal(
-              *problem, remaining, params.rheology.A,
+              nl, remaining, params.rheology.A,
               params.material.grain_diameter);
             append_stage(report, fallback);
             report.converged           = fallback.converged;
@@ -131,7 +297,7 @@ namespace granulo::fem
       // 2D: a rejected prediction does not mean that the step is too long
       // (the stress is not nearly frozen when A changes, as it is in 1D):
       // Newton is run from the unpredicted state.
-      report = continuation::solve_nonlocal(*problem, sp, params.rheology.A,
+      report = continuation::solve_nonlocal(nl, sp, params.rheology.A,
                                             params.material.grain_diameter,
                                             dim == 1);
     report.from_shooting        = shot && !fell_back;
@@ -144,31 +310,47 @@ namespace granulo::fem
           "wall speed needs mu >= mu_2 (reduce the speed or raise mu_2)";
       }
     report.wall_time_s   = timer.wall_time();
-    report.linear_solves = problem->linear_solves();
+    report.linear_solves = nl.linear_solves();
     return report;
   }
 
   template <int dim>
   std::map<std::string, double> SteadySolver<dim>::wall_loads() const
   {
+    if constexpr (dim == 2)
+      if (distributed_problem)
+        return distributed_postprocessing::wall_loads(
+          as_distributed(*distributed_problem));
     return postprocessing::wall_loads(*problem);
   }
 
   template <int dim>
   PointValues SteadySolver<dim>::point_values(const Point<dim> &p) const
   {
+    if constexpr (dim == 2)
+      if (distributed_problem)
+        return distributed_postprocessing::point_values(
+          as_distributed(*distributed_problem), p);
     return postprocessing::point_values(*problem, p);
   }
 
   template <int dim>
   std::vector<PointValues> SteadySolver<dim>::profile() const
   {
+    if constexpr (dim == 2)
+      if (distributed_problem)
+        return distributed_postprocessing::profile(
+          as_distributed(*distributed_problem));
     return postprocessing::profile(*problem);
   }
 
   template <int dim>
   void SteadySolver<dim>::write_vtu(const std::string &directory) const
   {
+    if constexpr (dim == 2)
+      if (distributed_problem)
+        return distributed_postprocessing::write_vtu(
+          as_distributed(*distributed_problem), directory);
     postprocessing::write_vtu(*problem, directory);
   }
 

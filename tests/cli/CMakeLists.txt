@@ -36,3 +36,7 @@ add_test(NAME cli.dem_sweep
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/dem_sweep.sh $<TARGET_FILE:granulo> ${PROJECT_SOURCE_DIR})
 add_test(NAME cli.fit_outputs
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/fit_outputs.sh $<TARGET_FILE:granulo> ${PROJECT_SOURCE_DIR})
+add_test(NAME cli.mpi_agreement
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/mpi_agreement.sh $<TARGET_FILE:granulo> ${PROJECT_SOURCE_DIR})
+# two processes on two cores
+set_tests_properties(cli.mpi_agreement PROPERTIES PROCESSORS 2)

@@ -12,7 +12,8 @@ set(_src ${PROJECT_SOURCE_DIR}/source)
 set(_lammps_sources ${_src}/dem/lammps_io.cc ${_src}/dem/particles.cc ${_src}/core/input_error.cc)
 set(_parameter_sources ${_src}/core/input_error.cc ${_src}/core/command.cc
     ${_src}/core/parameter_handler.cc ${_src}/core/parameter_io.cc ${_src}/core/output_directory.cc
-    ${_src}/fem/problem_parameters.cc ${_src}/fem/rheology.cc ${_src}/dem/parameters.cc)
+    ${_src}/fem/problem_parameters.cc ${_src}/fem/rheology.cc ${_src}/dem/parameters.cc
+    ${_src}/fem/mesh_refinement_parameters.cc ${_src}/fem/parallel_parameters.cc)
 set(_sources_lammps_data ${_lammps_sources})
 set(_sources_lammps_dump ${_lammps_sources})
 set(_sources_parameter_file ${_parameter_sources})

@@ -38,6 +38,20 @@ namespace granulo::fem
     /// Mesh, dofs, constraints, sparsity.
     void setup();
 
+    /// The mesh, for marking cells (adaptive refinement).
+    dealii::Triangulation<dim> &mesh() { return triangulation; }
+    /// Refine and coarsen the marked cells and carry the current iterate
+    /// over to the new mesh (SolutionTransfer); the wall values are applied
+    /// again and the hanging nodes made conforming.
+    void refine_marked_cells();
+    /// Constraints every iterate satisfies: the hanging nodes of a refined
+    /// mesh (empty on a mesh without them). The wall values are set by
+    /// apply_boundary_values.
+    const dealii::AffineConstraints<double> &iterate_constraints() const
+    {
+      return hanging_node_constraints;
+    }
+
     // NonlinearProblem
     VectorType       &solution() override { return current; }
     const VectorType &solution() const override { return current; }
@@ -115,7 +129,13 @@ namespace granulo::fem
     std::unique_ptr<dealii::FESystem<dim>> finite_element;
     dealii::DoFHandler<dim>                dof_handler;
 
-    /// Homogeneous constraints of Newton updates (Dirichlet walls).
+    /// Dofs, constraints, sparsity and vectors on the current mesh.
+    void setup_dofs();
+
+    /// Hanging nodes of a refined mesh.
+    dealii::AffineConstraints<double> hanging_node_constraints;
+    /// Homogeneous constraints of Newton updates (hanging nodes, then
+    /// Dirichlet walls).
     dealii::AffineConstraints<double> update_constraints;
     /// The same plus the frozen component of a Picard half-step.
     std::vector<dealii::AffineConstraints<double>> frozen_constraints;

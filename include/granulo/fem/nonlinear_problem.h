@@ -3,6 +3,8 @@
 
 #include <deal.II/lac/vector.h>
 
+#include <cmath>
+
 namespace granulo::fem
 {
   /// Which unknowns a linearised step keeps fixed (Picard half-steps and the
@@ -22,8 +24,11 @@ namespace granulo::fem
   /// wall speeds, yield-stress regularisation). The strategies never touch
   /// a mesh or a quadrature; the physics never decides how to iterate.
   ///
-  /// Vectors are deal.II serial vectors today; the interface names only
-  /// VectorType so that a distributed implementation can swap it.
+  /// Vectors are deal.II serial vectors. A distributed implementation
+  /// (DistributedProblem) gives each process's vectors its locally owned
+  /// unknowns: element-wise updates stay local, and every norm or decision
+  /// taken from vector entries goes through the problem (residual_norm,
+  /// merit, all_finite, max_over_processes), which reduces over processes.
   class NonlinearProblem
   {
   public:
@@ -69,6 +74,18 @@ namespace granulo::fem
     /// Globalisation merit: root mean square of the Jacobi-scaled residual,
     /// omega relative to the wall speed.
     virtual double merit(const VectorType &residual) const = 0;
+    /// Whether every entry of @p v is finite, on every process (a
+    /// distributed problem's vectors hold this process's unknowns only).
+    virtual bool all_finite(const VectorType &v) const
+    {
+      for (const double x : v)
+        if (!std::isfinite(x))
+          return false;
+      return true;
+    }
+    /// The largest of @p x over all processes (serial: @p x itself), for
+    /// decisions taken from entries of the vectors.
+    virtual double max_over_processes(const double x) const { return x; }
     /// Linear solves (factorisations) so far: the cost measure.
     virtual unsigned int linear_solves() const = 0;
 

@@ -1,6 +1,8 @@
 #ifndef GRANULO_FEM_PROBLEM_PARAMETERS_H
 #define GRANULO_FEM_PROBLEM_PARAMETERS_H
 
+#include <granulo/fem/mesh_refinement.h>
+#include <granulo/fem/parallel_parameters.h>
 #include <granulo/fem/rheology.h>
 
 #include <string>
@@ -148,7 +150,9 @@ namespace granulo::fem
     BoundaryParameters        boundary;
     Rheology                  rheology;
     DiscretizationParameters  discretization;
+    MeshRefinementParameters  mesh_refinement;
     NonlinearSolverParameters solver;
+    ParallelParameters        parallel;
     std::string               output_directory = "output";
 
     static void declare_parameters(dealii::ParameterHandler &prm);

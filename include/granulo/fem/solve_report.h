@@ -6,6 +6,18 @@
 
 namespace granulo::fem
 {
+  /// One mesh of an adaptive solve and what its solve took.
+  struct MeshCycle
+  {
+    unsigned int n_cells    = 0;
+    unsigned int n_dofs     = 0;
+    unsigned int iterations = 0;
+    /// The cycle started from the solution carried over from the previous
+    /// mesh (false: from the initial guess, by the configured strategy).
+    bool         from_previous_mesh = false;
+    double       wall_time_s        = 0;
+  };
+
   /// What a nonlinear solve did.
   struct SolveReport
   {
@@ -25,6 +37,8 @@ namespace granulo::fem
     /// and how many wall-speed evaluations the shooting took.
     bool                from_shooting         = false;
     unsigned int        shooting_evaluations  = 0;
+    /// Adaptive refinement: every mesh in order (empty on a fixed mesh).
+    std::vector<MeshCycle> mesh_cycles;
   };
 
   /// Add the iterations of one stage (continuation, fallback) to a run's

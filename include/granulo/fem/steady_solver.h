@@ -21,6 +21,7 @@ namespace granulo::fem
   class Scene;
   template <int dim>
   class DiscreteProblem;
+  class NonlinearProblem;
 
   /// Steady solver for omega (or v_x) and, in the non-local model, the
   /// logarithm of the fluidity h = ln g: the entry point of `granulo
@@ -43,7 +44,9 @@ namespace granulo::fem
 
     /// Mesh, dofs, constraints and initial guess.
     void setup();
-    /// Nonlinear solve with the configured method; returns its report.
+    /// Nonlinear solve with the configured method (and, with Mesh
+    /// refinement/Type = adaptive, on the sequence of refined meshes);
+    /// returns its report.
     SolveReport solve();
 
     /// Residual (with constraints of the Newton update applied) and,
@@ -74,6 +77,10 @@ namespace granulo::fem
     void write_vtu(const std::string &directory) const;
 
     unsigned int n_dofs() const;
+    /// Active cells of the whole mesh (all processes).
+    unsigned int n_cells() const;
+    /// Whether the mesh is distributed (p4est, Trilinos; Parallel section).
+    bool distributed() const { return distributed_problem != nullptr; }
     bool         nonlocal() const
     {
       return params.rheology.model == Rheology::Model::nonlocal;
@@ -83,12 +90,23 @@ namespace granulo::fem
     const ProblemParameters &parameters() const { return params; }
 
   private:
+    /// The configured strategy from the initial guess on the current mesh.
+    SolveReport solve_on_current_mesh();
+    /// Adaptive refinement (2D): solve, refine, carry over, Newton again.
+    SolveReport solve_adaptively();
+
     /// The parameters; the continuation moves A, the regularisation and
     /// the wall-speed factor during solve() and restores them.
     ProblemParameters                     params;
     std::unique_ptr<Scene<dim>>           scene;
     std::unique_ptr<Physics<dim>>         physics;
+    /// The serial problem, or (2D, Parallel/Distributed mesh) the
+    /// distributed one; exactly one of them is set.
     std::unique_ptr<DiscreteProblem<dim>> problem;
+    std::unique_ptr<NonlinearProblem>     distributed_problem;
+    /// The one that is set.
+    NonlinearProblem &nonlinear_problem();
+    void              reset_linear_solves();
   };
 } // namespace granulo::fem
 

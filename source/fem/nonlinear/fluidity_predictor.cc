@@ -10,17 +10,6 @@ namespace granulo::fem::fluidity_predictor
 {
   using VectorType = NonlinearProblem::VectorType;
 
-  namespace
-  {
-    bool finite(const VectorType &v)
-    {
-      for (const double x : v)
-        if (!std::isfinite(x))
-          return false;
-      return true;
-    }
-  } // namespace
-
   bool predict(NonlinearProblem &problem,
                const double      tolerance,
                double           &start_norm)
@@ -50,10 +39,10 @@ namespace granulo::fem::fluidity_predictor
     // 265 -> 204 linear solves, same iterations).
     solve_fluidity_at_frozen_stress(problem, VectorType(solution), 6);
     // omega again, at the predicted g: the stress ratio follows.
-    if (finite(solution))
+    if (problem.all_finite(solution))
       {
         newton::step(problem, Frozen::log_fluidity, 0., norm);
-        if (finite(solution))
+        if (problem.all_finite(solution))
           {
             problem.assemble_jacobian(solution, Frozen::none, residual);
             const double predicted_norm =
@@ -95,7 +84,7 @@ namespace granulo::fem::fluidity_predictor
               solution[i] += dh;
               change = std::max(change, std::abs(dh));
             }
-        if (change < 1e-2)
+        if (problem.max_over_processes(change) < 1e-2)
           break;
       }
     return k;
@@ -110,6 +99,6 @@ namespace granulo::fem::fluidity_predictor
     if (!problem.solve_linearised(Frozen::log_fluidity, residual, delta))
       return false;
     solution -= delta;
-    return finite(solution);
+    return problem.all_finite(solution);
   }
 } // namespace granulo::fem::fluidity_predictor

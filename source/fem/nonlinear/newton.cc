@@ -7,17 +7,6 @@
 
 namespace granulo::fem::newton
 {
-  namespace
-  {
-    bool finite(const NonlinearProblem::VectorType &v)
-    {
-      for (const double x : v)
-        if (!std::isfinite(x))
-          return false;
-      return true;
-    }
-  } // namespace
-
   double step(NonlinearProblem &problem,
               const Frozen      frozen,
               const double      tolerance,
@@ -49,7 +38,7 @@ namespace granulo::fem::newton
         scaled_delta.equ(alpha, delta);
         trial = solution;
         trial -= scaled_delta;
-        if (!finite(trial))
+        if (!problem.all_finite(trial))
           continue;
         problem.assemble_residual(trial, frozen, R_trial);
         const double n = problem.merit(R_trial);

@@ -1,0 +1,250 @@
+#include <deal.II/base/mpi.h>
+#include <deal.II/base/quadrature.h>
+#include <deal.II/base/quadrature_lib.h>
+
+#include <deal.II/dofs/dof_tools.h>
+
+#include <deal.II/fe/fe_values.h>
+#include <deal.II/fe/mapping_q1.h>
+
+#include <deal.II/grid/grid_tools.h>
+
+#include <deal.II/numerics/data_out.h>
+
+#include <granulo/core/output_directory.h>
+#include <granulo/fem/derived_fields.h>
+#include <granulo/fem/distributed_postprocessing.h>
+#include <granulo/fem/distributed_problem.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+
+namespace granulo::fem::distributed_postprocessing
+{
+  using namespace dealii;
+
+  namespace
+  {
+    /// PointValues as doubles, for MPI.
+    constexpr unsigned int n_fields = 9;
+    void pack(const PointValues &v, double *out)
+    {
+      const double fields[n_fields] = {v.coordinate, v.omega, v.velocity,
+                                       v.g,          v.mu,    v.I,
+                                       v.P,          v.gamma_dot, v.phi};
+      std::copy(fields, fields + n_fields, out);
+    }
+    PointValues unpack(const double *in)
+    {
+      PointValues v;
+      v.coordinate = in[0];
+      v.omega      = in[1];
+      v.velocity   = in[2];
+      v.g          = in[3];
+      v.mu         = in[4];
+      v.I          = in[5];
+      v.P          = in[6];
+      v.gamma_dot  = in[7];
+      v.phi        = in[8];
+      return v;
+    }
+  } // namespace
+
+  template <int dim>
+  std::map<std::string, double>
+  wall_loads(const DistributedProblem<dim> &problem)
+  {
+    // As postprocessing::wall_loads: the residual condensed with the
+    // hanging-node constraints, each wall dof's reaction counted once (for
+    // the first wall that lists it), summed over the processes.
+    const auto &params = problem.parameters();
+    const auto &fe     = problem.fe();
+    const auto  comm   = problem.communicator();
+    const auto  u      = problem.ghosted_solution();
+    typename DistributedProblem<dim>::DistributedVector R(problem.owned_dofs(),
+                                                          comm);
+    problem.physics_of().template assemble<TrilinosWrappers::SparseMatrix>(
+      problem.dofs(), fe, u, &problem.iterate_constraints(), nullptr, R);
+    R.compress(VectorOperation::add);
+    const FEValuesExtractors::Scalar omega(omega_component);
+    const double factor =
+      params.coordinate_system == CoordinateSystem::axisymmetric ? 2. * M_PI :
+                                                                   1.;
+    const auto &owned = problem.owned_dofs();
+    const auto  first = owned.n_elements() > 0 ? *owned.begin() : 0;
+    std::map<std::string, double> loads;
+    std::vector<bool>             counted(owned.n_elements(), false);
+    for (const auto &w : problem.scene_of().walls())
+      {
+        const IndexSet wall_dofs = DoFTools::extract_boundary_dofs(
+          problem.dofs(), fe.component_mask(omega),
+          {types::boundary_id(w.second)});
+        double sum = 0;
+        for (const auto i : wall_dofs)
+          if (owned.is_element(i) && !counted[i - first])
+            {
+              sum += R[i];
+              counted[i - first] = true;
+            }
+        loads[w.first] = factor * Utilities::MPI::sum(sum, comm);
+      }
+    return loads;
+  }
+
+  template <int dim>
+  PointValues point_values(const DistributedProblem<dim> &problem,
+                           const Point<dim>              &p)
+  {
+    const auto          &fe   = problem.fe();
+    const auto           comm = problem.communicator();
+    const MappingQ1<dim> mapping;
+    const auto           u = problem.ghosted_solution();
+    double               values[n_fields];
+    bool                 found = false;
+    try
+      {
+        const auto cell_point =
+          GridTools::find_active_cell_around_point(mapping, problem.dofs(), p);
+        // an invalid iterator if the point is not in this process's cells;
+        // a ghost cell has the values of its dofs too
+        if (cell_point.first.state() == IteratorState::valid &&
+            !cell_point.first->is_artificial())
+          {
+            const Quadrature<dim> q(
+              GeometryInfo<dim>::project_to_unit_cell(cell_point.second));
+            FEValues<dim> fe_values(mapping, fe, q,
+                                    update_values | update_gradients |
+                                      update_quadrature_points);
+            fe_values.reinit(cell_point.first);
+            std::vector<Vector<double>> v(1, Vector<double>(fe.n_components()));
+            std::vector<std::vector<Tensor<1, dim>>> grad(
+              1, std::vector<Tensor<1, dim>>(fe.n_components()));
+            fe_values.get_function_values(u, v);
+            fe_values.get_function_gradients(u, grad);
+            pack(problem.physics_of().derive(
+                   p, v[0][omega_component] + problem.rigid_velocity(),
+                   grad[0][omega_component],
+                   problem.nonlocal() ? v[0][h_component] : 0.),
+                 values);
+            found = true;
+          }
+      }
+    catch (const std::exception &)
+      {
+        // not in this process's part of the mesh
+      }
+    const unsigned int n_processes = Utilities::MPI::n_mpi_processes(comm);
+    const unsigned int owner       = Utilities::MPI::min(
+      found ? Utilities::MPI::this_mpi_process(comm) : n_processes, comm);
+    AssertThrow(owner < n_processes,
+                ExcMessage("a point of a profile lies outside the mesh"));
+    MPI_Bcast(values, n_fields, MPI_DOUBLE, owner, comm);
+    return unpack(values);
+  }
+
+  template <int dim>
+  std::vector<PointValues> profile(const DistributedProblem<dim> &problem)
+  {
+    const auto &fe       = problem.fe();
+    const auto  u        = problem.ghosted_solution();
+    const bool  nonlocal = problem.nonlocal();
+    const FEValuesExtractors::Scalar omega(omega_component);
+    const FEValuesExtractors::Scalar h(h_component);
+    const unsigned int       boundary = problem.scene_of().profile_boundary();
+    const QIterated<dim - 1> points(QTrapezoid<1>(), fe.degree);
+    FEFaceValues<dim>        fe_values(fe, points,
+                                update_values | update_gradients |
+                                  update_quadrature_points);
+    const unsigned int          n = points.size();
+    std::vector<double>         omega_values(n), h_values(n, 0.);
+    std::vector<Tensor<1, dim>> grad_omega(n);
+    // this process's samples: r, then the fields
+    std::vector<double> local;
+    for (const auto &cell : problem.dofs().active_cell_iterators())
+      if (cell->is_locally_owned())
+        for (const auto f : cell->face_indices())
+          if (cell->face(f)->at_boundary() &&
+              cell->face(f)->boundary_id() == boundary)
+            {
+              fe_values.reinit(cell, f);
+              fe_values[omega].get_function_values(u, omega_values);
+              fe_values[omega].get_function_gradients(u, grad_omega);
+              if (nonlocal)
+                fe_values[h].get_function_values(u, h_values);
+              for (unsigned int q = 0; q < n; ++q)
+                {
+                  const Point<dim> &x = fe_values.quadrature_point(q);
+                  local.push_back(x[0]);
+                  double fields[n_fields];
+                  pack(problem.physics_of().derive(
+                         x, omega_values[q] + problem.rigid_velocity(),
+                         grad_omega[q], h_values[q]),
+                       fields);
+                  local.insert(local.end(), fields, fields + n_fields);
+                }
+            }
+    std::vector<std::pair<double, PointValues>> samples;
+    for (const auto &part :
+         Utilities::MPI::all_gather(problem.communicator(), local))
+      for (std::size_t k = 0; k + n_fields < part.size() + 1;
+           k += n_fields + 1)
+        samples.emplace_back(part[k], unpack(&part[k + 1]));
+    std::stable_sort(samples.begin(), samples.end(),
+                     [](const auto &a, const auto &b) { return a.first < b.first; });
+    std::vector<PointValues> result;
+    if (samples.empty())
+      return result;
+    const double length = samples.back().first - samples.front().first;
+    for (const auto &s : samples)
+      if (result.empty() ||
+          s.first - result.back().coordinate > 1e-12 * length)
+        result.push_back(s.second);
+    return result;
+  }
+
+  template <int dim>
+  void write_vtu(const DistributedProblem<dim> &problem,
+                 const std::string             &directory)
+  {
+    const auto  &fe = problem.fe();
+    const auto   u  = problem.ghosted_solution();
+    DataOut<dim> data_out;
+    data_out.attach_dof_handler(problem.dofs());
+    std::vector<std::string> names = {"omega_relative"};
+    if (problem.nonlocal())
+      names.push_back("log_g");
+    data_out.add_data_vector(u, names);
+    const postprocessing::DerivedFields<dim, DistributedProblem<dim>> derived(
+      problem);
+    data_out.add_data_vector(u, derived);
+    const auto   &mesh = problem.dofs().get_triangulation();
+    Vector<float> level(mesh.n_active_cells()), subdomain(mesh.n_active_cells());
+    for (const auto &cell : problem.dofs().active_cell_iterators())
+      if (cell->is_locally_owned())
+        {
+          level[cell->active_cell_index()]     = cell->level();
+          subdomain[cell->active_cell_index()] = cell->subdomain_id();
+        }
+    data_out.add_data_vector(level, "refinement_level",
+                             DataOut<dim>::type_cell_data);
+    data_out.add_data_vector(subdomain, "mpi_rank",
+                             DataOut<dim>::type_cell_data);
+    data_out.build_patches(fe.degree);
+    data_out.write_vtu_in_parallel(directory + "/solution.vtu",
+                                   problem.communicator());
+    if (Utilities::MPI::this_mpi_process(problem.communicator()) == 0)
+      {
+        std::ofstream pvd(directory + "/solution.pvd");
+        DataOutBase::write_pvd_record(pvd, {{0., std::string("solution.vtu")}});
+        core::close_checked(pvd, directory + "/solution.pvd");
+      }
+  }
+
+  template std::map<std::string, double>
+  wall_loads(const DistributedProblem<2> &);
+  template PointValues point_values(const DistributedProblem<2> &,
+                                    const Point<2> &);
+  template std::vector<PointValues> profile(const DistributedProblem<2> &);
+  template void write_vtu(const DistributedProblem<2> &, const std::string &);
+} // namespace granulo::fem::distributed_postprocessing

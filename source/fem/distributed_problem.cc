@@ -1,0 +1,581 @@
+#include <deal.II/base/function.h>
+#include <deal.II/base/mpi.h>
+#include <deal.II/base/quadrature_lib.h>
+
+#include <deal.II/distributed/solution_transfer.h>
+
+#include <deal.II/dofs/dof_tools.h>
+
+#include <deal.II/fe/fe_q.h>
+#include <deal.II/fe/fe_values.h>
+
+#include <deal.II/lac/dynamic_sparsity_pattern.h>
+#include <deal.II/lac/solver_control.h>
+#include <deal.II/lac/solver_gmres.h>
+#include <deal.II/lac/sparsity_tools.h>
+#include <deal.II/lac/trilinos_precondition.h>
+#include <deal.II/lac/trilinos_solver.h>
+
+#include <deal.II/numerics/vector_tools.h>
+
+#include <granulo/fem/distributed_problem.h>
+#include <granulo/fem/parallel_parameters.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <map>
+
+namespace granulo::fem
+{
+  using namespace dealii;
+
+  template <int dim>
+  DistributedProblem<dim>::DistributedProblem(ProblemParameters  &parameters,
+                                              const Physics<dim> &physics,
+                                              const Scene<dim>   &scene,
+                                              const MPI_Comm      communicator)
+    : params(parameters)
+    , physics(physics)
+    , scene(scene)
+    , mpi_communicator(communicator)
+    , rank(Utilities::MPI::this_mpi_process(communicator))
+    , triangulation(communicator,
+                    Triangulation<dim>::limit_level_difference_at_vertices)
+  {}
+
+  template <int dim>
+  double DistributedProblem<dim>::rigid_velocity() const
+  {
+    return scene.prescribed_velocity(scene.reference_wall());
+  }
+
+  template <int dim>
+  double DistributedProblem<dim>::wall_velocity(const unsigned int id) const
+  {
+    return velocity_factor * (scene.prescribed_velocity(id) - rigid_velocity());
+  }
+
+  template <int dim>
+  double DistributedProblem<dim>::gap() const
+  {
+    const auto g = scene.gap();
+    return g.end - g.start;
+  }
+
+  template <int dim>
+  const AffineConstraints<double> &
+  DistributedProblem<dim>::constraints(const Frozen frozen) const
+  {
+    switch (frozen)
+      {
+        case Frozen::omega:
+          return frozen_constraints[omega_component];
+        case Frozen::log_fluidity:
+          return frozen_constraints[h_component];
+        default:
+          return update_constraints;
+      }
+  }
+
+  template <int dim>
+  void DistributedProblem<dim>::setup()
+  {
+    scene.make_grid(triangulation);
+    setup_dofs();
+  }
+
+  template <int dim>
+  void DistributedProblem<dim>::setup_dofs()
+  {
+    const unsigned int n_components = nonlocal() ? 2 : 1;
+    finite_element = std::make_unique<FESystem<dim>>(
+      FE_Q<dim>(params.discretization.degree), n_components);
+    const auto &fe = *finite_element;
+    dof_handler.reinit(triangulation);
+    dof_handler.distribute_dofs(fe);
+    locally_owned = dof_handler.locally_owned_dofs();
+    DoFTools::extract_locally_relevant_dofs(dof_handler, locally_relevant);
+    // the local view of NonlinearProblem's vectors relies on it
+    AssertThrow(locally_owned.is_contiguous(),
+                ExcMessage("locally owned dofs are not contiguous"));
+
+    hanging_node_constraints.clear();
+    hanging_node_constraints.reinit(locally_relevant);
+    DoFTools::make_hanging_node_constraints(dof_handler,
+                                            hanging_node_constraints);
+    hanging_node_constraints.close();
+
+    const FEValuesExtractors::Scalar omega(omega_component);
+    update_constraints.clear();
+    update_constraints.reinit(locally_relevant);
+    update_constraints.merge(hanging_node_constraints);
+    for (const auto &w : scene.walls())
+      {
+        DoFTools::make_zero_boundary_constraints(dof_handler, w.second,
+                                                 update_constraints,
+                                                 fe.component_mask(omega));
+        if (nonlocal() && params.boundary.fluidity_condition ==
+                            BoundaryParameters::FluidityCondition::prescribed)
+          DoFTools::make_zero_boundary_constraints(
+            dof_handler, w.second, update_constraints,
+            fe.component_mask(FEValuesExtractors::Scalar(h_component)));
+      }
+    update_constraints.close();
+
+    // The frozen component of a Picard half-step or predictor solve: every
+    // locally relevant dof of it is constrained to a zero update.
+    std::vector<types::global_dof_index> indices(fe.n_dofs_per_cell());
+    frozen_constraints.clear();
+    frozen_constraints.resize(n_components);
+    for (unsigned int c = 0; c < n_components; ++c)
+      {
+        frozen_constraints[c].clear();
+        frozen_constraints[c].reinit(locally_relevant);
+        frozen_constraints[c].merge(update_constraints);
+        for (const auto &cell : dof_handler.active_cell_iterators())
+          if (!cell->is_artificial())
+            {
+              cell->get_dof_indices(indices);
+              for (unsigned int i = 0; i < indices.size(); ++i)
+                if (fe.system_to_component_index(i).first == c &&
+                    !frozen_constraints[c].is_constrained(indices[i]))
+                  frozen_constraints[c].add_line(indices[i]);
+            }
+        frozen_constraints[c].close();
+      }
+
+    const unsigned int n_owned = locally_owned.n_elements();
+    const auto         first   = n_owned > 0 ? *locally_owned.begin() : 0;
+    is_h_dof.clear();
+    if (nonlocal())
+      {
+        is_h_dof.assign(n_owned, false);
+        for (const auto &cell : dof_handler.active_cell_iterators())
+          if (cell->is_locally_owned())
+            {
+              cell->get_dof_indices(indices);
+              for (unsigned int i = 0; i < indices.size(); ++i)
+                if (locally_owned.is_element(indices[i]))
+                  is_h_dof[indices[i] - first] =
+                    fe.system_to_component_index(i).first == h_component;
+            }
+      }
+
+    DynamicSparsityPattern dsp(locally_relevant);
+    DoFTools::make_sparsity_pattern(dof_handler, dsp, update_constraints,
+                                    /*keep_constrained_dofs=*/true);
+    SparsityTools::distribute_sparsity_pattern(dsp, locally_owned,
+                                               mpi_communicator,
+                                               locally_relevant);
+    system_matrix.reinit(locally_owned, locally_owned, dsp, mpi_communicator);
+    system_rhs.reinit(locally_owned, mpi_communicator);
+    ghosted_u.reinit(locally_owned, locally_relevant, mpi_communicator);
+    ghosted_frozen.reinit(locally_owned, locally_relevant, mpi_communicator);
+    current.reinit(n_owned);
+    jacobian_diagonal.reinit(n_owned);
+  }
+
+  template <int dim>
+  void DistributedProblem<dim>::to_distributed(const VectorType  &local,
+                                               DistributedVector &v) const
+  {
+    std::copy(local.begin(), local.end(), v.begin());
+  }
+
+  template <int dim>
+  void DistributedProblem<dim>::to_local(const DistributedVector &v,
+                                         VectorType              &local) const
+  {
+    std::copy(v.begin(), v.end(), local.begin());
+  }
+
+  template <int dim>
+  void DistributedProblem<dim>::to_ghosted(const VectorType  &local,
+                                           DistributedVector &v) const
+  {
+    DistributedVector owned(locally_owned, mpi_communicator);
+    to_distributed(local, owned);
+    v = owned;
+  }
+
+  template <int dim>
+  typename DistributedProblem<dim>::DistributedVector
+  DistributedProblem<dim>::ghosted_solution() const
+  {
+    DistributedVector v(locally_owned, locally_relevant, mpi_communicator);
+    to_ghosted(current, v);
+    return v;
+  }
+
+  template <int dim>
+  void DistributedProblem<dim>::apply_boundary_values(VectorType &u) const
+  {
+    const unsigned int n_components = finite_element->n_components();
+    class WallValues : public Function<dim>
+    {
+    public:
+      WallValues(const DistributedProblem<dim> &problem, unsigned int id,
+                 unsigned int n)
+        : Function<dim>(n), problem(problem), id(id)
+      {}
+      double value(const Point<dim> &p, const unsigned int c) const override
+      {
+        if (c == omega_component)
+          return problem.velocity_factor *
+                 (problem.scene.wall_speed(id, p) - problem.rigid_velocity());
+        return std::log(problem.params.boundary.wall_fluidity);
+      }
+
+    private:
+      const DistributedProblem<dim> &problem;
+      unsigned int                   id;
+    };
+    const auto first = locally_owned.n_elements() > 0 ? *locally_owned.begin() : 0;
+    for (const auto &w : scene.walls())
+      {
+        std::vector<bool> mask(n_components, false);
+        mask[omega_component] = true;
+        if (nonlocal() && params.boundary.fluidity_condition ==
+                            BoundaryParameters::FluidityCondition::prescribed)
+          mask[h_component] = true;
+        std::map<types::global_dof_index, double> boundary_values;
+        VectorTools::interpolate_boundary_values(
+          dof_handler, w.second, WallValues(*this, w.second, n_components),
+          boundary_values, ComponentMask(mask));
+        for (const auto &bv : boundary_values)
+          if (locally_owned.is_element(bv.first))
+            u[bv.first - first] = bv.second;
+      }
+    // hanging nodes follow their masters (collective)
+    DistributedVector v(locally_owned, mpi_communicator);
+    to_distributed(u, v);
+    hanging_node_constraints.distribute(v);
+    to_local(v, u);
+  }
+
+  template <int dim>
+  void DistributedProblem<dim>::set_initial_guess()
+  {
+    const auto         gap  = scene.gap();
+    const double       a    = gap.start;
+    const double       b    = gap.end;
+    const double       u_a  = wall_velocity(gap.start_wall);
+    const double       u_b  = wall_velocity(gap.end_wall);
+    const unsigned int axis = gap.axis;
+
+    wall_speed_scale = std::max(std::abs(u_a), std::abs(u_b));
+    if (wall_speed_scale == 0)
+      wall_speed_scale = 1.;
+
+    const double s_mid     = physics.radial_weight(gap.centre);
+    const double gamma_dot = s_mid * std::abs(u_b - u_a) / (b - a);
+    const double C =
+      params.rheology.inverse_time_scale(physics.pressure(gap.centre));
+    initial_I            = std::max(gamma_dot / C, 1e-12);
+    const double I_guess = std::max(gamma_dot / C, 1e-8);
+    const double g_guess = C * I_guess / params.rheology.mu_of_I(I_guess);
+
+    const unsigned int n_components = finite_element->n_components();
+    class InitialGuess : public Function<dim>
+    {
+    public:
+      InitialGuess(unsigned int n, unsigned int axis, double a, double b,
+                   double u_a, double u_b, double log_g)
+        : Function<dim>(n), axis(axis), a(a), b(b), u_a(u_a), u_b(u_b),
+          log_g(log_g)
+      {}
+      double value(const Point<dim> &p, const unsigned int c) const override
+      {
+        if (c == omega_component)
+          return u_a + (u_b - u_a) * (p[axis] - a) / (b - a);
+        return log_g;
+      }
+
+    private:
+      unsigned int axis;
+      double       a, b, u_a, u_b, log_g;
+    };
+    DistributedVector v(locally_owned, mpi_communicator);
+    VectorTools::interpolate(dof_handler,
+                             InitialGuess(n_components, axis, a, b, u_a, u_b,
+                                          std::log(g_guess)),
+                             v);
+    to_local(v, current);
+    apply_boundary_values(current);
+    newtonian_initial_guess();
+  }
+
+  template <int dim>
+  void DistributedProblem<dim>::newtonian_initial_guess()
+  {
+    if (!nonlocal())
+      return;
+    VectorType delta(current.size()), R(current.size());
+    assemble_jacobian(current, Frozen::log_fluidity, R, nullptr, false);
+    if (!solve_linearised(Frozen::log_fluidity, R, delta))
+      return;
+    current -= delta;
+    const DistributedVector u = ghosted_solution();
+    const QGauss<dim>       quadrature(finite_element->degree + 1);
+    FEValues<dim>           fe_values(*finite_element, quadrature,
+                            update_gradients | update_quadrature_points |
+                              update_JxW_values);
+    std::vector<Tensor<1, dim>>      grad(quadrature.size());
+    const FEValuesExtractors::Scalar omega(omega_component);
+    double                           rate = 0, volume = 0;
+    for (const auto &cell : dof_handler.active_cell_iterators())
+      if (cell->is_locally_owned())
+        {
+          fe_values.reinit(cell);
+          fe_values[omega].get_function_gradients(u, grad);
+          for (unsigned int q = 0; q < quadrature.size(); ++q)
+            {
+              const double s =
+                physics.radial_weight(fe_values.quadrature_point(q));
+              const double dV = s * fe_values.JxW(q);
+              rate += s * grad[q].norm() * dV;
+              volume += dV;
+            }
+        }
+    rate   = Utilities::MPI::sum(rate, mpi_communicator);
+    volume = Utilities::MPI::sum(volume, mpi_communicator);
+    const double C = params.rheology.inverse_time_scale(
+      physics.pressure(scene.gap().centre));
+    initial_I            = std::max(rate / volume / C, 1e-12);
+    const double I_guess = std::max(rate / volume / C, 1e-8);
+    const double log_g =
+      std::log(C * I_guess / params.rheology.mu_of_I(I_guess));
+    for (unsigned int i = 0; i < current.size(); ++i)
+      if (is_log_fluidity(i))
+        current[i] = log_g;
+  }
+
+  template <int dim>
+  void DistributedProblem<dim>::rescale_speeds(const double new_factor,
+                                               const double ratio)
+  {
+    velocity_factor = new_factor;
+    for (unsigned int i = 0; i < current.size(); ++i)
+      if (is_log_fluidity(i))
+        current[i] += std::log(ratio);
+      else
+        current[i] *= ratio;
+    wall_speed_scale *= ratio;
+    apply_boundary_values(current);
+  }
+
+  template <int dim>
+  void DistributedProblem<dim>::assemble(const VectorType &u,
+                                         const Frozen      frozen,
+                                         const VectorType *frozen_stress,
+                                         const bool        with_matrix) const
+  {
+    to_ghosted(u, ghosted_u);
+    if (frozen_stress)
+      to_ghosted(*frozen_stress, ghosted_frozen);
+    physics.assemble(dof_handler, *finite_element, ghosted_u,
+                     &constraints(frozen),
+                     with_matrix ? &system_matrix : nullptr, system_rhs,
+                     frozen_stress ? &ghosted_frozen : nullptr);
+    if (with_matrix)
+      system_matrix.compress(VectorOperation::add);
+    system_rhs.compress(VectorOperation::add);
+    physics.hit_jop_cap =
+      Utilities::MPI::max(physics.hit_jop_cap ? 1 : 0, mpi_communicator) > 0;
+  }
+
+  template <int dim>
+  void DistributedProblem<dim>::assemble_residual(
+    const VectorType &u,
+    const Frozen      frozen,
+    VectorType       &R,
+    const VectorType *frozen_stress) const
+  {
+    assemble(u, frozen, frozen_stress, false);
+    to_local(system_rhs, R);
+  }
+
+  template <int dim>
+  void DistributedProblem<dim>::assemble_jacobian(const VectorType &u,
+                                                  const Frozen      frozen,
+                                                  VectorType       &R,
+                                                  const VectorType *frozen_stress,
+                                                  const bool record_diagonal)
+  {
+    assemble(u, frozen, frozen_stress, true);
+    to_local(system_rhs, R);
+    if (record_diagonal)
+      {
+        const auto &c = constraints(frozen);
+        unsigned int i = 0;
+        for (const auto g : locally_owned)
+          {
+            if (!c.is_constrained(g))
+              jacobian_diagonal[i] = system_matrix.diag_element(g);
+            ++i;
+          }
+      }
+  }
+
+  template <int dim>
+  double DistributedProblem<dim>::residual_norm(const VectorType &R,
+                                                const VectorType &u) const
+  {
+    // as DiscreteProblem::residual_norm, the largest over all processes
+    double norm = 0;
+    for (unsigned int i = 0; i < R.size(); ++i)
+      {
+        if (R[i] == 0)
+          continue;
+        const double D = std::abs(jacobian_diagonal[i]);
+        if (!std::isfinite(R[i]) || D == 0)
+          {
+            norm = std::numeric_limits<double>::infinity();
+            break;
+          }
+        double scale = 1.;
+        if (!is_h_dof.empty() && !is_h_dof[i])
+          scale = std::max(std::abs(u[i]), 1e-14 * wall_speed_scale);
+        norm = std::max(norm, std::abs(R[i]) / (D * scale));
+      }
+    return Utilities::MPI::max(norm, mpi_communicator);
+  }
+
+  template <int dim>
+  double DistributedProblem<dim>::merit(const VectorType &R) const
+  {
+    double sum = 0;
+    for (unsigned int i = 0; i < R.size(); ++i)
+      {
+        if (R[i] == 0)
+          continue;
+        const double D = std::abs(jacobian_diagonal[i]);
+        if (!std::isfinite(R[i]) || D == 0)
+          {
+            sum = std::numeric_limits<double>::infinity();
+            break;
+          }
+        const double scale =
+          (!is_h_dof.empty() && is_h_dof[i]) ? 1. : wall_speed_scale;
+        const double x = R[i] / (D * scale);
+        sum += x * x;
+      }
+    sum = Utilities::MPI::sum(sum, mpi_communicator);
+    return std::sqrt(sum / dof_handler.n_dofs());
+  }
+
+  template <int dim>
+  bool DistributedProblem<dim>::all_finite(const VectorType &v) const
+  {
+    int finite = 1;
+    for (const double x : v)
+      if (!std::isfinite(x))
+        {
+          finite = 0;
+          break;
+        }
+    return Utilities::MPI::min(finite, mpi_communicator) == 1;
+  }
+
+  template <int dim>
+  double DistributedProblem<dim>::max_over_processes(const double x) const
+  {
+    return Utilities::MPI::max(x, mpi_communicator);
+  }
+
+  template <int dim>
+  bool DistributedProblem<dim>::solve_linearised(const Frozen      frozen,
+                                                 const VectorType &R,
+                                                 VectorType       &delta)
+  {
+    const auto       &settings = params.parallel;
+    DistributedVector rhs(locally_owned, mpi_communicator);
+    DistributedVector x(locally_owned, mpi_communicator);
+    to_distributed(R, rhs);
+    // Every process takes part in the solve and gets the same outcome
+    // (a singular factorisation or a failed Krylov solve is collective).
+    bool solved = true;
+    try
+      {
+        if (settings.linear_solver == ParallelParameters::LinearSolver::direct)
+          {
+            SolverControl control(1, 0);
+            TrilinosWrappers::SolverDirect::AdditionalData data(
+              false, settings.direct_package);
+            TrilinosWrappers::SolverDirect direct(control, data);
+            direct.solve(system_matrix, x, rhs);
+          }
+        else
+          {
+            SolverControl control(settings.max_linear_iterations,
+                                  settings.linear_tolerance * rhs.l2_norm());
+            SolverGMRES<DistributedVector> gmres(
+              control, typename SolverGMRES<DistributedVector>::AdditionalData(
+                         100));
+            try
+              {
+                if (settings.preconditioner ==
+                    ParallelParameters::Preconditioner::amg)
+                  {
+                    TrilinosWrappers::PreconditionAMG::AdditionalData data;
+                    data.elliptic              = false;
+                    data.higher_order_elements = finite_element->degree > 1;
+                    data.smoother_sweeps       = 2;
+                    data.aggregation_threshold = 1e-4;
+                    std::vector<std::vector<bool>> modes;
+                    DoFTools::extract_constant_modes(
+                      dof_handler,
+                      ComponentMask(finite_element->n_components(), true),
+                      modes);
+                    data.constant_modes = modes;
+                    TrilinosWrappers::PreconditionAMG amg;
+                    amg.initialize(system_matrix, data);
+                    gmres.solve(system_matrix, x, rhs, amg);
+                  }
+                else
+                  {
+                    TrilinosWrappers::PreconditionILU ilu;
+                    ilu.initialize(
+                      system_matrix,
+                      TrilinosWrappers::PreconditionILU::AdditionalData(1));
+                    gmres.solve(system_matrix, x, rhs, ilu);
+                  }
+              }
+            catch (const SolverControl::NoConvergence &)
+              {
+                // an inexact step: the line search judges it
+              }
+            linear_iterations += control.last_step();
+          }
+      }
+    catch (const std::exception &)
+      {
+        solved = false;
+      }
+    if (Utilities::MPI::min(solved ? 1 : 0, mpi_communicator) == 0)
+      return false;
+    ++n_linear_solves;
+    constraints(frozen).distribute(x);
+    to_local(x, delta);
+    return all_finite(delta);
+  }
+
+  template <int dim>
+  void DistributedProblem<dim>::refine_marked_cells()
+  {
+    parallel::distributed::SolutionTransfer<dim, DistributedVector> transfer(
+      dof_handler);
+    const DistributedVector old = ghosted_solution();
+    triangulation.prepare_coarsening_and_refinement();
+    transfer.prepare_for_coarsening_and_refinement(old);
+    triangulation.execute_coarsening_and_refinement();
+    setup_dofs();
+    DistributedVector fresh(locally_owned, mpi_communicator);
+    transfer.interpolate(fresh);
+    to_local(fresh, current);
+    apply_boundary_values(current);
+  }
+
+  template class DistributedProblem<2>;
+} // namespace granulo::fem

@@ -1,0 +1,58 @@
+#!/bin/bash
+# The distributed 2D solver (p4est, Trilinos) on 2 MPI processes, started as
+# `mpirun -np 2 granulo solve ...` (granulo execs granulo-fem in place on
+# every process), against the serial solver on the same problem: the thesis
+# cell on a coarse mesh with two adaptive refinement cycles (hanging nodes,
+# distributed refinement). The torques on all four walls and omega at
+# mid-height must agree to the solver tolerance (relative 1e-8; both are
+# converged to a scaled residual of 1e-12), and the output folder must hold
+# every file once (written by process 0, the VTU by all through MPI-IO).
+set -u
+granulo=$1
+src=$2
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+cd "$work"
+common=(--set "Discretization/Number of cells=12"
+        --set "Discretization/Number of cells along z=6"
+        --set "Mesh refinement/Type=adaptive"
+        --set "Mesh refinement/Refinement cycles=2")
+"$granulo" solve "$src/prm/thesis-cell.prm" "${common[@]}" \
+  --set Output/Directory=serial > serial.log 2>&1 ||
+  { echo "FAIL serial run"; cat serial.log; exit 1; }
+mpirun --allow-run-as-root --oversubscribe -np 2 "$granulo" solve \
+  "$src/prm/thesis-cell.prm" "${common[@]}" \
+  --set Output/Directory=parallel > parallel.log 2>&1 ||
+  { echo "FAIL mpirun -np 2 run"; cat parallel.log; exit 1; }
+grep -q "distributed over 2 MPI processes" parallel.log ||
+  { echo "FAIL the run was not distributed"; cat parallel.log; exit 1; }
+/usr/bin/python3 - <<'PY'
+import csv, json, sys
+s = json.load(open("serial/summary.json"))
+p = json.load(open("parallel/summary.json"))
+failures = 0
+scale = max(abs(v) for v in s["torques"].values())
+for wall, T in s["torques"].items():
+    d = abs(p["torques"][wall] - T) / scale
+    ok = d < 1e-8
+    failures += not ok
+    print(("ok  " if ok else "FAIL"), f"torque {wall}: serial {T:.12g}, 2 ranks {p['torques'][wall]:.12g}, rel. diff {d:.1e}")
+if s["n_dofs"] != p["n_dofs"]:
+    failures += 1
+    print("FAIL n_dofs", s["n_dofs"], p["n_dofs"])
+def omega(path):
+    return {round(float(r["r"]), 12): float(r["omega"]) for r in csv.DictReader(open(path))}
+# the top plate is at rest: omega at mid-height
+a, b = omega("serial/profile_mid_height.csv"), omega("parallel/profile_mid_height.csv")
+common = sorted(set(a) & set(b))
+worst = max(abs(a[r] - b[r]) for r in common) / max(abs(v) for v in a.values())
+ok = len(common) == len(a) == len(b) and worst < 1e-8
+failures += not ok
+print(("ok  " if ok else "FAIL"), f"omega at mid-height: {len(common)} of {len(a)} radii, largest difference {worst:.1e} of max |omega|")
+for f in ["parameters.prm", "profile.csv", "profile_bottom.csv", "profile_mid_height.csv", "solution.vtu", "solution.pvd", "summary.json"]:
+    import os
+    if not os.path.getsize(os.path.join("parallel", f)):
+        failures += 1
+        print("FAIL empty or missing", f)
+sys.exit(1 if failures else 0)
+PY

@@ -1,0 +1,96 @@
+// Adaptive mesh refinement (Mesh refinement/Type = adaptive) on the thesis
+// cell: hanging nodes keep the torque balance, the solution carried over to
+// each refined mesh starts Newton close to convergence, and the adaptive
+// mesh reaches the torque of a fine uniform mesh with fewer unknowns.
+
+#include <deal.II/base/parameter_handler.h>
+
+#include <granulo/core/parameter_io.h>
+#include <granulo/fem/steady_solver.h>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+using namespace granulo::fem;
+
+namespace
+{
+  ProblemParameters read_prm(const std::string              &file,
+                             const std::vector<std::string> &overrides = {})
+  {
+    dealii::ParameterHandler prm;
+    ProblemParameters::declare_parameters(prm);
+    granulo::core::read_parameters(prm, file, overrides);
+    ProblemParameters p;
+    p.parse_parameters(prm, file);
+    p.solver.verbose = false;
+    return p;
+  }
+
+  struct Result
+  {
+    SolveReport                   report;
+    std::map<std::string, double> torques;
+    unsigned int                  n_dofs;
+  };
+
+  Result solve(const std::vector<std::string> &overrides)
+  {
+    auto            p = read_prm("prm/thesis-cell.prm", overrides);
+    SteadySolver<2> solver(p);
+    solver.setup();
+    Result r;
+    r.report = solver.solve();
+    EXPECT_TRUE(r.report.converged) << r.report.failure_reason;
+    r.torques = solver.wall_loads();
+    r.n_dofs  = solver.n_dofs();
+    return r;
+  }
+
+  const std::vector<std::string> coarse_adaptive = {
+    "Discretization/Number of cells=12",
+    "Discretization/Number of cells along z=6",
+    "Mesh refinement/Type=adaptive",
+    "Mesh refinement/Refinement cycles=3"};
+} // namespace
+
+TEST(MeshRefinement, HangingNodesKeepTheTorqueBalance)
+{
+  const Result r = solve(coarse_adaptive);
+  // the starting mesh and three refined ones, each finer than the last
+  ASSERT_EQ(r.report.mesh_cycles.size(), 4u);
+  for (unsigned int c = 1; c < 4; ++c)
+    {
+      EXPECT_GT(r.report.mesh_cycles[c].n_dofs,
+                r.report.mesh_cycles[c - 1].n_dofs);
+      // Newton from the solution carried over, in a few iterations
+      EXPECT_TRUE(r.report.mesh_cycles[c].from_previous_mesh);
+      EXPECT_LE(r.report.mesh_cycles[c].iterations, 8u);
+    }
+  double sum = 0, largest = 0;
+  for (const auto &t : r.torques)
+    {
+      sum += t.second;
+      largest = std::max(largest, std::abs(t.second));
+    }
+  ASSERT_EQ(r.torques.size(), 4u);
+  EXPECT_LT(std::abs(sum) / largest, 1e-9);
+}
+
+TEST(MeshRefinement, ReachesTheTorqueOfAFineUniformMeshWithFewerUnknowns)
+{
+  // Reference: the uniform 60 x 40 mesh of degree 2 (19602 unknowns),
+  //   granulo solve prm/thesis-cell.prm --set "Discretization/Number of
+  //   cells=60" --set "Discretization/Number of cells along z=40"
+  // gives a bottom torque of 12.619552 N m (30 x 20: 12.667934, 120 x 80:
+  // 12.605827; the uniform error at 60 x 40 is about 0.02 N m). Two
+  // adaptive cycles from 15 x 10 reach it to 2e-5 relative with 4904
+  // unknowns, a quarter.
+  const Result r = solve({"Discretization/Number of cells=15",
+                          "Discretization/Number of cells along z=10",
+                          "Mesh refinement/Type=adaptive",
+                          "Mesh refinement/Refinement cycles=2"});
+  EXPECT_NEAR(r.torques.at("bottom"), 12.619552, 1e-4 * 12.619552);
+  EXPECT_LT(r.n_dofs, 19602u / 3);
+}
