@@ -42,6 +42,9 @@ expect_error "not converged" "did not reach" solve "$base" --set "Nonlinear solv
 expect_error "zero fill height" "Geometry/Height" solve "$src/prm/annulus-2d.prm" --set "Geometry/Height=0" --set Output/Directory=out
 expect_error "split radius outside" "Geometry/Split radius" solve "$src/prm/split-bottom.prm" --set "Geometry/Split radius=0.2" --set Output/Directory=out
 expect_error "split radius at the wall" "Geometry/Split radius" solve "$src/prm/split-bottom.prm" --set "Geometry/Split radius=0.065" --set Output/Directory=out
+expect_error "adaptive refinement in 1D" "Mesh refinement/Type" solve "$base" --set "Mesh refinement/Type=adaptive" --set Output/Directory=out
+expect_error "refinement + coarsening fraction > 1" "Mesh refinement/Coarsening fraction" solve "$src/prm/thesis-cell.prm" --set "Mesh refinement/Refinement fraction=0.9" --set "Mesh refinement/Coarsening fraction=0.2" --set Output/Directory=out
+expect_error "distributed mesh without mpirun" "Parallel/Distributed mesh" solve "$src/prm/thesis-cell.prm" --set "Parallel/Distributed mesh=always" --set Output/Directory=out
 expect_error "unknown top surface" "Top surface" solve "$src/prm/thesis-cell.prm" --set "Boundary conditions/Top surface=lid" --set Output/Directory=out
 
 # Inputs valid one by one but not together (issue 11, part 2).
