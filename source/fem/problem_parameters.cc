@@ -396,8 +396,10 @@ namespace granulo::fem
     BoundaryParameters::declare_parameters(prm);
     Rheology::declare_parameters(prm);
     DiscretizationParameters::declare_parameters(prm);
+    MeshRefinementParameters::declare_parameters(prm);
     NonlinearSolverParameters::declare_parameters(prm);
     MeshFileParameters::declare_parameters(prm);
+    ParallelParameters::declare_parameters(prm);
     prm.enter_subsection("Output");
     prm.declare_entry("Directory", "output", dealii::Patterns::DirectoryName(),
                       "Directory for parameters.prm, profile.csv, "
@@ -420,8 +422,10 @@ namespace granulo::fem
     boundary.parse_parameters(prm, filename);
     rheology.parse_parameters(prm, filename);
     discretization.parse_parameters(prm, filename);
+    mesh_refinement.parse_parameters(prm, filename);
     solver.parse_parameters(prm, filename);
     mesh_boundaries.parse_parameters(prm, filename);
+    parallel.parse_parameters(prm, filename);
     prm.enter_subsection("Output");
     output_directory = prm.get("Directory");
     prm.leave_subsection();
@@ -450,6 +454,8 @@ namespace granulo::fem
         // the extent and the walls come from the mesh
         complete_from_mesh_file(*this, filename);
       }
+    require(dimension == 2 || !mesh_refinement.adaptive(), filename,
+            "Mesh refinement/Type", "adaptive refinement needs Dimension = 2");
     if (dimension == 2)
       require(geometry.height > 0, filename, "Geometry/Height",
               "the fill height must be > 0");

@@ -6,5 +6,6 @@ granulo_add_gtest(fem_tests
   test_two_dimensional.cc
   test_mesh_file.cc
   test_parameter_overrides.cc
-  test_manufactured.cc)
+  test_manufactured.cc
+  test_mesh_refinement.cc)
 target_link_libraries(fem_tests granulo_fem granulo_core)

@@ -2,6 +2,8 @@
 #define GRANULO_FEM_PROBLEM_PARAMETERS_H
 
 #include <granulo/fem/mesh_file.h>
+#include <granulo/fem/mesh_refinement.h>
+#include <granulo/fem/parallel_parameters.h>
 #include <granulo/fem/rheology.h>
 
 #include <string>
@@ -149,9 +151,11 @@ namespace granulo::fem
     BoundaryParameters        boundary;
     Rheology                  rheology;
     DiscretizationParameters  discretization;
+    MeshRefinementParameters  mesh_refinement;
     NonlinearSolverParameters solver;
     /// Geometry/Type = mesh file: the condition of each tag of the mesh.
     MeshFileParameters        mesh_boundaries;
+    ParallelParameters        parallel;
     std::string               output_directory = "output";
 
     static void declare_parameters(dealii::ParameterHandler &prm);
