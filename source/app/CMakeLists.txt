@@ -2,7 +2,7 @@
 # in it, and the finite-element commands are handed to granulo-fem.
 add_executable(granulo main.cc)
 granulo_setup_plain_target(granulo)
-target_link_libraries(granulo granulo_core)
+target_link_libraries(granulo granulo_fit_light granulo_core)
 if(TARGET granulo_dem)
   target_link_libraries(granulo granulo_dem)
   target_compile_definitions(granulo PRIVATE GRANULO_HAVE_DEM)

@@ -2,14 +2,17 @@
 // dispatches; each library declares and runs its own command.
 //
 // The executable does not link deal.II: the DEM commands run here, with
-// granulo's own parameter reader, and start in milliseconds; the
-// finite-element commands (include/granulo/fem/commands.h) are run by the
-// `granulo-fem` helper executable, which this one replaces itself with.
+// granulo's own parameter reader, and start in milliseconds, and so do the
+// fits that need no finite-element solver (granulo::fit::
+// run_fit_without_dealii); the finite-element commands
+// (include/granulo/fem/commands.h) are run by the `granulo-fem` helper
+// executable, which this one replaces itself with.
 
 #include <granulo/core/command.h>
 #include <granulo/core/input_error.h>
 #include <granulo/core/parameter_handler.h>
 #include <granulo/fem/commands.h>
+#include <granulo/fit/fits.h>
 #ifdef GRANULO_HAVE_DEM
 #  include <granulo/dem/command.h>
 #endif
@@ -137,7 +140,14 @@ int main(int argc, char **argv)
     if (!command)
       throw granulo::core::InputError("unknown command '" + args[0] + "' (see granulo --help)");
     if (command->fem)
-      exec_fem_helper(argv); // does not return
+      {
+        // a local-rheology fit needs no deal.II: run here, in milliseconds
+        if (!print && command->name == "fit")
+          if (const auto status = granulo::fit::run_fit_without_dealii(
+                std::vector<std::string>(args.begin() + 1, args.end())))
+            return *status;
+        exec_fem_helper(argv); // does not return
+      }
 
     if (!print)
       choose_openmp_wait_policy(argv);

@@ -1,6 +1,8 @@
 #include <deal.II/base/parameter_handler.h>
 
 #include <granulo/core/parameter_io.h>
+#include <granulo/core/dealii_patterns_of.h>
+#include <granulo/fem/material_parameters.templates.h>
 #include <granulo/fem/problem_parameters.h>
 
 #include <cmath>
@@ -164,34 +166,9 @@ namespace granulo::fem
               "Geometry/Mesh file", "cannot read '" + mesh_file + "'");
   }
 
-  void MaterialParameters::declare_parameters(dealii::ParameterHandler &prm)
-  {
-    prm.enter_subsection("Material");
-    prm.declare_entry("Grain diameter", "0.002", Double(),
-                      "Mean grain diameter d [m], > 0.");
-    prm.declare_entry("Grain density", "2450", Double(),
-                      "Grain material density rho_s [kg/m^3], > 0.");
-    prm.declare_entry("Solid fraction", "0.62", Double(0., 1.),
-                      "Solid fraction phi used in the lithostatic pressure "
-                      "phi rho_s g (H - y) [-], 0 < phi <= 1.");
-    prm.leave_subsection();
-  }
-
-  void MaterialParameters::parse_parameters(dealii::ParameterHandler &prm,
-                                            const std::string &filename)
-  {
-    prm.enter_subsection("Material");
-    grain_diameter = prm.get_double("Grain diameter");
-    grain_density  = prm.get_double("Grain density");
-    solid_fraction = prm.get_double("Solid fraction");
-    prm.leave_subsection();
-    require(grain_diameter > 0, filename, "Material/Grain diameter",
-            "must be > 0");
-    require(grain_density > 0, filename, "Material/Grain density",
-            "must be > 0");
-    require(solid_fraction > 0, filename, "Material/Solid fraction",
-            "must be > 0");
-  }
+  template void MaterialParameters::declare_parameters(dealii::ParameterHandler &);
+  template void MaterialParameters::parse_parameters(dealii::ParameterHandler &,
+                                                     const std::string &);
 
   void LoadingParameters::declare_parameters(dealii::ParameterHandler &prm)
   {

@@ -149,6 +149,57 @@ namespace granulo::fem
   }
 
   template <int dim>
+  SolveReport SteadySolver<dim>::resolve(const Rheology    &rheology,
+                                         const Start        start,
+                                         const unsigned int warm_iterations)
+  {
+    const Rheology &old = params.rheology;
+    AssertThrow(rheology.model == old.model && rheology.law == old.law &&
+                  rheology.d == old.d && rheology.rho_s == old.rho_s,
+                ExcMessage("SteadySolver::resolve changes the fitted parameters only "
+                           "(the model, law and grains need a new solver)"));
+    params.rheology = rheology;
+    SolveReport warm;
+    if (start == Start::current_solution && warm_iterations > 0)
+      {
+        Timer timer;
+        problem->reset_linear_solves();
+        // One step whatever the residual (tolerance 0): a finite-difference
+        // Jacobian perturbs a parameter by 1e-6, which can leave the old
+        // solution within the tolerance of the new problem.
+        double       norm  = 0;
+        const double alpha = newton::step(*problem, Frozen::none, 0., norm);
+        warm.residual_history.push_back(norm);
+        if (alpha > 0)
+          {
+            warm.iterations = 1;
+            warm.step_lengths.push_back(alpha);
+            const SolveReport rest = newton::iterate(
+              *problem, params.solver.tolerance, warm_iterations - 1, true);
+            append_stage(warm, rest);
+            warm.converged      = rest.converged && !physics->hit_jop_cap;
+            warm.failure_reason = rest.failure_reason;
+          }
+        warm.wall_time_s   = timer.wall_time();
+        warm.linear_solves = problem->linear_solves();
+        if (warm.converged)
+          {
+            warm.warm_start = true;
+            return warm;
+          }
+        if (params.solver.verbose)
+          std::cout << "  warm start failed (" << warm.failure_reason
+                    << "); configured start" << std::endl;
+      }
+    problem->set_initial_guess();
+    SolveReport report = solve();
+    // the warm attempt's cost counts
+    report.wall_time_s += warm.wall_time_s;
+    report.linear_solves += warm.linear_solves;
+    return report;
+  }
+
+  template <int dim>
   std::map<std::string, double> SteadySolver<dim>::wall_loads() const
   {
     return postprocessing::wall_loads(*problem);

@@ -6,6 +6,7 @@
 #include <granulo/fit/fits.h>
 
 #include <cmath>
+#include <iostream>
 #include <sstream>
 
 namespace granulo::fit
@@ -18,26 +19,37 @@ namespace granulo::fit
     const std::string pos = axisymmetric ? "r" : "y";
     require_increasing(t, pos);
     const auto       &x  = t.column(pos);
-    const auto       &g  = t.column("g");
-    const auto       &mu = t.column("mu");
-    const auto       &P  = t.column("P");
+    // g, mu, P may be undefined (nan) in some bins of a DEM run as it
+    // stands, e.g. where the bin next to a wall has no centred shear rate:
+    // such bins, and their neighbours' Laplacians, are left out and counted
+    const auto       &g  = t.raw_column("g");
+    const auto       &mu = t.raw_column("mu");
+    const auto       &P  = t.raw_column("P");
     const std::size_t n  = x.size();
     std::vector<double> g_err(n), mu_err(n, 0.);
     const bool          have_g_err = t.has("g_err") && [&] {
-      for (const double e : t.column("g_err"))
+      for (const double e : t.raw_column("g_err"))
         if (e > 0)
           return true;
       return false;
     }();
     for (std::size_t i = 0; i < n; ++i)
-      g_err[i] = have_g_err ? t.column("g_err")[i] : fit.relative_fluidity_error * std::abs(g[i]);
+      g_err[i] = have_g_err ? t.raw_column("g_err")[i] : fit.relative_fluidity_error * std::abs(g[i]);
     if (t.has("mu_err"))
-      mu_err = t.column("mu_err");
+      mu_err = t.raw_column("mu_err");
+    std::vector<bool> defined(n);
+    for (std::size_t i = 0; i < n; ++i)
+      defined[i] = std::isfinite(g[i]) && std::isfinite(mu[i]) && std::isfinite(P[i]) &&
+                   std::isfinite(g_err[i]) && std::isfinite(mu_err[i]);
     std::vector<bool> moved(n, true);
     const std::string disp = t.first_present({"displacement", "mean_displacement"});
     if (!disp.empty())
       for (std::size_t i = 0; i < n; ++i)
-        moved[i] = t.column(disp)[i] >= fit.minimum_displacement; // in mean diameters
+        {
+          const double m = t.raw_column(disp)[i]; // in mean diameters
+          moved[i]       = m >= fit.minimum_displacement;
+          defined[i]     = defined[i] && std::isfinite(m);
+        }
 
     fem::Rheology rh = scene.rheology;
     rh.d             = scene.material.grain_diameter;
@@ -50,12 +62,18 @@ namespace granulo::fit
       double      xi_over_d, sigma_ln, excess;
     };
     std::vector<Bin> bins;
-    unsigned int n_edge = 0, n_noisy = 0, n_sign = 0, n_at_yield = 0, n_still = 0;
+    unsigned int n_edge = 0, n_noisy = 0, n_sign = 0, n_at_yield = 0, n_still = 0,
+                 n_undefined = 0;
     for (std::size_t i = 0; i < n; ++i)
       {
         if (i == 0 || i + 1 == n)
           {
             ++n_edge; // no centred second difference
+            continue;
+          }
+        if (!defined[i - 1] || !defined[i] || !defined[i + 1])
+          {
+            ++n_undefined;
             continue;
           }
         if (!moved[i])
@@ -108,7 +126,9 @@ namespace granulo::fit
                              " bins give a well-conditioned xi^2 = (g - g_loc)/lap g (need 3; " +
                              std::to_string(n_noisy) + " below Fit/Signal to noise, " +
                              std::to_string(n_sign) + " with (g - g_loc)/lap g <= 0, " +
-                             std::to_string(n_edge) + " at the ends)");
+                             std::to_string(n_edge) + " at the ends, " +
+                             std::to_string(n_still) + " moved too little, " +
+                             std::to_string(n_undefined) + " next to a bin without g, mu or P)");
 
     std::vector<std::string> names = fit.parameters;
     if (names.empty())
@@ -165,8 +185,20 @@ namespace granulo::fit
     out.fits.push_back(ls);
     if (fit_A)
       out.fitted_entries["Rheology/Nonlocal amplitude"] = A;
-    if (fit_nu)
+    // the solver takes 0 < nu <= 2 (Rheology/Cooperativity exponent); a
+    // power law outside it (xi growing with |mu - mu_s| in noisy fields)
+    // is reported, but parameters.prm keeps the scene's exponent
+    const bool nu_in_model_range = nu > 0 && nu <= 2;
+    if (fit_nu && nu_in_model_range)
       out.fitted_entries["Rheology/Cooperativity exponent"] = nu;
+    else if (fit_nu)
+      {
+        out.extra["parameters_prm"] = "the fitted exponent " + std::to_string(nu) +
+                                      " is outside the model's range (0, 2]: parameters.prm "
+                                      "keeps the scene's Cooperativity exponent";
+        std::cerr << "granulo: warning: " << fit.data_file << ": the fitted exponent nu = " << nu
+                  << " is outside (0, 2]; parameters.prm keeps the scene's value" << std::endl;
+      }
     double xmin = 1e300, xmax = 0;
     for (const auto &b : bins)
       {
@@ -206,7 +238,8 @@ namespace granulo::fit
                "and (g - g_loc)/lap g > 0"},
       {"bins_in_file", n}, {"used", bins.size()}, {"ends", n_edge},
       {"below_signal_to_noise", n_noisy}, {"negative_xi_squared", n_sign},
-      {"at_yield", n_at_yield}, {"moved_too_little", n_still}};
+      {"at_yield", n_at_yield}, {"moved_too_little", n_still},
+      {"undefined_g_mu_or_P_in_stencil", n_undefined}};
     out.extra["misfit_definition"] = "sum of (ln(xi_model/xi_data) / sigma_ln xi)^2, "
                                      "sigma_ln xi = 0.5 sqrt((s_exc/exc)^2 + (s_lap/lap)^2)";
     std::ostringstream title;

@@ -139,11 +139,11 @@ namespace granulo::fit
     }
   } // namespace
 
-  FitOutcome fit_local_rheology(const fem::ProblemParameters &scene, const FitParameters &fit)
+  FitOutcome fit_local_rheology(const fem::Rheology &start, const FitParameters &fit)
   {
     bool       have_phi = false;
     const auto pts      = read_points(fit.data_file, have_phi);
-    const auto &rh0     = scene.rheology;
+    const auto &rh0     = start;
 
     std::vector<std::string> names = fit.parameters;
     if (names.empty())

@@ -7,6 +7,7 @@
 #include <granulo/fit/fits.h>
 
 #include <cmath>
+#include <limits>
 #include <iostream>
 #include <sstream>
 
@@ -102,23 +103,52 @@ namespace granulo::fit
 
     fem::ProblemParameters base = scene;
     base.solver.verbose         = false;
-    unsigned int forward_solves = 0;
+    unsigned int forward_solves = 0, warm_starts = 0, newton_iterations = 0;
+    double       solve_time     = 0;
     auto with_values = [&](const std::vector<double> &p) {
-      fem::ProblemParameters q = base;
+      fem::Rheology r = base.rheology;
       for (std::size_t k = 0; k < chosen.size(); ++k)
-        q.rheology.*(chosen[k]->field) = p[k];
-      return q;
+        r.*(chosen[k]->field) = p[k];
+      return r;
     };
-    // One solver per evaluation: the public API fixes the parameters at
-    // construction, and solve() starts from its own stress-level shooting
-    // state (2-3 Newton iterations), which a previous solution would not
-    // improve on.
-    auto forward = [&](const fem::ProblemParameters &q,
-                       std::unique_ptr<fem::SteadySolver<1>> &solver) {
+    // One solver for every evaluation: mesh, dofs and sparsity are made
+    // once, each solve after the first changes the rheology only. With
+    // Warm start, an evaluation within a relative step of 1e-3 of the best
+    // parameters so far (a finite-difference Jacobian column, or a short
+    // Levenberg-Marquardt step near the optimum) starts from the solution
+    // there: 1-2 Newton iterations instead of the ~7 shooting evaluations
+    // and 2 Newton iterations of the solver's own start. Longer steps start
+    // from the solver's own start: Newton from a neighbouring solution
+    // needs 4-7 iterations at a 1-5 % change of A, and at small A (steep
+    // creeping tails) it fails for any real step (bench/fit/README.md).
+    constexpr double       warm_start_step       = 1e-3;
+    constexpr unsigned int warm_start_iterations = 4;
+    fem::SteadySolver<1>   solver(base);
+    solver.setup();
+    bool                   have_solution = false;
+    dealii::Vector<double> best_solution;
+    std::vector<double>    best_values;
+    double                 best_misfit = std::numeric_limits<double>::infinity();
+    auto near_best = [&](const std::vector<double> &p) {
+      for (std::size_t k = 0; k < p.size(); ++k)
+        if (std::abs(p[k] - best_values[k]) > warm_start_step * std::abs(best_values[k]))
+          return false;
+      return true;
+    };
+    auto forward = [&](const std::vector<double> &p) {
       ++forward_solves;
-      solver = std::make_unique<fem::SteadySolver<1>>(q);
-      solver->setup();
-      return solver->solve().converged;
+      const bool warm = fit.warm_start && have_solution && near_best(p);
+      if (warm)
+        solver.solution_vector() = best_solution;
+      const fem::SolveReport report =
+        solver.resolve(with_values(p),
+                       warm ? fem::SteadySolver<1>::Start::current_solution :
+                              fem::SteadySolver<1>::Start::configured,
+                       warm_start_iterations);
+      warm_starts += report.warm_start;
+      newton_iterations += report.iterations;
+      solve_time += report.wall_time_s;
+      return report.converged;
     };
 
     LeastSquaresProblem problem;
@@ -132,28 +162,39 @@ namespace granulo::fit
       }
     problem.n_residuals     = fitted.size();
     problem.max_evaluations = fit.max_forward_solves;
-    // the solver of the last successful evaluation (the optimum, at the end)
-    std::unique_ptr<fem::SteadySolver<1>> last_solver;
-    std::vector<double>                   last_values;
+    // the parameters of the solver's current solution (empty: failed)
+    std::vector<double> solved_values;
     problem.residuals = [&](const std::vector<double> &p, std::vector<double> &r) {
-      std::unique_ptr<fem::SteadySolver<1>> solver;
-      const auto                            q = with_values(p);
-      if (q.rheology.law == fem::Rheology::Law::jop && q.rheology.mu_2 <= q.rheology.mu_s)
+      solved_values.clear();
+      const auto rh = with_values(p);
+      if (rh.law == fem::Rheology::Law::jop && rh.mu_2 <= rh.mu_s)
         return false;
       try
         {
-          if (!forward(q, solver))
+          if (!forward(p))
             return false;
         }
       catch (const std::exception &)
         {
           return false;
         }
+      double misfit = 0;
       for (std::size_t k = 0; k < fitted.size(); ++k)
-        r[k] = residual(fitted[k],
-                        solver->point_values(dealii::Point<1>(data.x[fitted[k]])).velocity);
-      last_solver = std::move(solver);
-      last_values = p;
+        {
+          r[k] = residual(fitted[k],
+                          solver.point_values(dealii::Point<1>(data.x[fitted[k]])).velocity);
+          misfit += r[k] * r[k];
+        }
+      if (!std::isfinite(misfit))
+        return false;
+      solved_values = p;
+      if (misfit < best_misfit)
+        {
+          best_misfit   = misfit;
+          best_solution = solver.solution_vector();
+          best_values   = p;
+          have_solution = true;
+        }
       return true;
     };
 
@@ -166,11 +207,9 @@ namespace granulo::fit
                              " forward solves; no output written");
 
     // the fitted model everywhere
-    std::unique_ptr<fem::SteadySolver<1>> solver;
-    const auto                            best = with_values(ls.values);
-    if (last_values == ls.values)
-      solver = std::move(last_solver);
-    else if (!forward(best, solver))
+    fem::ProblemParameters best = base;
+    best.rheology               = with_values(ls.values);
+    if (solved_values != ls.values && !forward(ls.values))
       throw core::SolveError(fit.prm_file + ": Fit: the solve at the fitted values failed");
 
     FitOutcome out;
@@ -179,14 +218,14 @@ namespace granulo::fit
     const std::string q = data.velocity_name;
     for (std::size_t i = 0; i < data.x.size(); ++i)
       {
-        const double vm = solver->point_values(dealii::Point<1>(data.x[i])).velocity;
+        const double vm = solver.point_values(dealii::Point<1>(data.x[i])).velocity;
         out.points.push_back({q, data.x[i], data.v[i], data.err[i], vm,
                               log_misfit ? std::log(std::max(vm * data.sign, 1e-300) /
                                                     std::max(std::abs(data.v[i]), 1e-300)) :
                                            vm - data.v[i],
                               data.used[i]});
       }
-    for (const auto &pv : solver->profile())
+    for (const auto &pv : solver.profile())
       out.curve.emplace_back(q, pv.coordinate, pv.velocity);
     out.panels.push_back({q, data.position_name + " [m]", q + " [m/s]",
                           log_misfit ? "ln(model / data)" : "model - data [m/s]",
@@ -228,9 +267,14 @@ namespace granulo::fit
       out.extra["start"][chosen[k]->name] = problem.start[k];
     out.extra["forward_model"] = "granulo 1D steady solver (" + best.rheology.model_name() + ", " +
                                  best.rheology.law_name() + " law, " +
-                                 std::to_string(solver->n_dofs()) + " unknowns), one solver per "
-                                 "evaluation, each from its stress-level shooting start";
-    out.extra["torques_at_fit"] = solver->wall_loads();
+                                 std::to_string(solver.n_dofs()) + " unknowns), one solver for "
+                                 "every evaluation" + (fit.warm_start ? ", warm-started from the "
+                                 "solution at the best parameters so far within a relative step "
+                                 "of 1e-3, else from its own start" : ", each from its own start");
+    out.extra["forward_solve_statistics"] = {{"warm_starts", warm_starts},
+                                             {"newton_iterations", newton_iterations},
+                                             {"solve_time_s", solve_time}};
+    out.extra["torques_at_fit"] = solver.wall_loads();
     std::ostringstream title;
     title << "profile fit: ";
     for (const auto &p : ls.parameters)

@@ -36,3 +36,5 @@ add_test(NAME cli.dem_sweep
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/dem_sweep.sh $<TARGET_FILE:granulo> ${PROJECT_SOURCE_DIR})
 add_test(NAME cli.fit_outputs
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/fit_outputs.sh $<TARGET_FILE:granulo> ${PROJECT_SOURCE_DIR})
+add_test(NAME cli.fit_without_dealii
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/fit_without_dealii.sh $<TARGET_FILE:granulo> ${PROJECT_SOURCE_DIR})

@@ -103,6 +103,88 @@ TEST(ProfileFit, SyntheticRoundTrip)
     }
 }
 
+// The forward model's re-solve (SteadySolver::resolve): from the configured
+// start it gives the solution of a new solver; warm-started from the
+// solution at a nearby A it converges to the same solution in fewer
+// iterations, and a finite-difference step of 1e-6 in A still moves it by
+// the derivative that two new solvers give.
+TEST(ForwardModel, ResolveMatchesNewSolver)
+{
+  using Start = fem::SteadySolver<1>::Start;
+  auto base   = couette();
+  fem::SteadySolver<1> reused(base);
+  reused.setup();
+  ASSERT_TRUE(reused.solve().converged);
+  auto velocities = [](const fem::SteadySolver<1> &s) {
+    std::vector<double> v;
+    for (int i = 0; i <= 40; ++i)
+      v.push_back(s.point_values(dealii::Point<1>(0.06 + 0.06 * i / 40.)).velocity);
+    return v;
+  };
+  auto fresh = [&](const double A) {
+    auto p       = base;
+    p.rheology.A = A;
+    auto s       = std::make_unique<fem::SteadySolver<1>>(p);
+    s->setup();
+    const auto report = s->solve();
+    EXPECT_TRUE(report.converged);
+    return std::make_pair(velocities(*s), report.iterations);
+  };
+  // the tail of the reference profile falls to about 1e-9 of the wall speed
+  auto expect_same = [](const std::vector<double> &a, const std::vector<double> &b,
+                        const double tolerance, const std::string &what) {
+    for (std::size_t i = 0; i < a.size(); ++i)
+      EXPECT_NEAR(a[i], b[i], tolerance * std::abs(b[i])) << what << " point " << i;
+  };
+
+  fem::Rheology r = base.rheology;
+  r.A             = 1.3;
+  const auto cold = reused.resolve(r, Start::configured);
+  ASSERT_TRUE(cold.converged);
+  EXPECT_FALSE(cold.warm_start);
+  expect_same(velocities(reused), fresh(1.3).first, 1e-12, "configured start, A = 1.3");
+
+  r.A                 = 1.4;
+  const auto warm     = reused.resolve(r, Start::current_solution);
+  const auto new_1_4  = fresh(1.4);
+  ASSERT_TRUE(warm.converged);
+  EXPECT_TRUE(warm.warm_start);
+  EXPECT_LE(warm.iterations, 8u);
+  expect_same(velocities(reused), new_1_4.first, 1e-8, "warm start, A = 1.3 -> 1.4");
+
+  // a finite-difference step: at least one Newton step is taken
+  const auto v0 = velocities(reused);
+  const double h = 1e-6;
+  r.A            = 1.4 * (1. + h);
+  const auto fd  = reused.resolve(r, Start::current_solution);
+  ASSERT_TRUE(fd.converged);
+  EXPECT_GE(fd.iterations, 1u);
+  const auto v1       = velocities(reused);
+  const auto new_step = fresh(1.4 * (1. + h)).first;
+  for (std::size_t i = 1; i + 1 < v0.size(); ++i)
+    {
+      const double warm_derivative = (v1[i] - v0[i]) / (1.4 * h);
+      const double new_derivative  = (new_step[i] - new_1_4.first[i]) / (1.4 * h);
+      EXPECT_NEAR(warm_derivative, new_derivative, 1e-3 * std::abs(new_derivative) + 1e-12)
+        << "point " << i;
+    }
+}
+
+// Warm start changes the cost, not the answer.
+TEST(ProfileFit, WarmAndColdStartsAgree)
+{
+  const auto file = synthetic_profile(1.7, 0.02, 5);
+  auto       f    = fit_of(file, fit::FitParameters::Type::profile);
+  const auto warm = fit::fit_profile(couette(), f);
+  f.warm_start    = false;
+  const auto cold = fit::fit_profile(couette(), f);
+  EXPECT_NEAR(warm.fits[0].values[0], cold.fits[0].values[0], 1e-5 * cold.fits[0].values[0]);
+  EXPECT_NEAR(warm.fits[0].parameters[0].ci95_high, cold.fits[0].parameters[0].ci95_high,
+              1e-3 * cold.fits[0].parameters[0].ci95_high);
+  EXPECT_GT(warm.extra["forward_solve_statistics"]["warm_starts"].get<unsigned>(), 0u);
+  EXPECT_EQ(cold.extra["forward_solve_statistics"]["warm_starts"].get<unsigned>(), 0u);
+}
+
 // Robust from the default start: the ends of A in [0.05, 5] (noise-free).
 TEST(ProfileFit, RecoversExtremeAmplitudesFromDefaultStart)
 {
@@ -160,7 +242,7 @@ TEST(LocalRheologyFit, RecoversJopAndPackingFromSyntheticPoints)
       }
   }
   auto scene         = couette({"Rheology/Local law=jop"});
-  const auto out     = fit::fit_local_rheology(scene, fit_of(file, fit::FitParameters::Type::local_rheology));
+  const auto out     = fit::fit_local_rheology(scene.rheology, fit_of(file, fit::FitParameters::Type::local_rheology));
   ASSERT_EQ(out.fits.size(), 2u);
   std::map<std::string, double> truth = {{"mu_s", mu_s}, {"mu_2", mu_2}, {"I_0", I_0},
                                          {"Maximum packing fraction", phi_max},
@@ -245,6 +327,25 @@ TEST(DemFieldsFit, RecoversAmplitudeAndExponentFromSolverFields)
   EXPECT_NEAR(out.fits[0].values[0], 0.48, 0.02);
   EXPECT_NEAR(out.fits[0].values[1], 0.5, 0.02);
   EXPECT_GT(out.fits[0].parameters.size(), 1u);
+
+  // a DEM run as it stands leaves g undefined (nan) where a bin has no
+  // centred shear rate: those bins' stencils are left out, not refused
+  const std::string with_nan = temp_file("fields-nan.csv");
+  {
+    std::ifstream in(file);
+    std::ofstream out(with_nan);
+    std::string   line;
+    for (int row = -1; std::getline(in, line); ++row)
+      {
+        if (row == 1 || row == 30)
+          line = line.substr(0, line.find(',')) + ",nan,nan,nan";
+        out << line << '\n';
+      }
+  }
+  const auto out_nan = fit::fit_dem_fields(p, fit_of(with_nan, fit::FitParameters::Type::dem_fields));
+  EXPECT_NEAR(out_nan.fits[0].values[0], out.fits[0].values[0], 0.02);
+  // rows 1 and 30 spoil the stencils of bins 1, 2 and 29, 30, 31 (bin 0 is an end)
+  EXPECT_EQ(out_nan.extra["well_conditioned"]["undefined_g_mu_or_P_in_stencil"].get<unsigned>(), 5u);
 }
 
 // Malformed data files: one line naming the file and line.

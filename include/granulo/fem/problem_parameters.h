@@ -50,9 +50,12 @@ namespace granulo::fem
     double grain_density  = 2450.;
     double solid_fraction = 0.62;
 
-    static void declare_parameters(dealii::ParameterHandler &prm);
-    void parse_parameters(dealii::ParameterHandler &prm,
-                          const std::string        &filename);
+    /// For deal.II's or granulo's own parameter reader
+    /// (material_parameters.templates.h).
+    template <typename Handler>
+    static void declare_parameters(Handler &prm);
+    template <typename Handler>
+    void parse_parameters(Handler &prm, const std::string &filename);
   };
 
   /// Subsection "Loading": P = max(P_top + phi rho_s g (H - y), P_floor)

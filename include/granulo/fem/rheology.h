@@ -64,10 +64,13 @@ namespace granulo::fem
     double d     = 2e-3;
     double rho_s = 2450.;
 
-    static void declare_parameters(dealii::ParameterHandler &prm);
+    /// Subsection "Rheology", for deal.II's ParameterHandler or granulo's
+    /// own core::ParameterHandler (rheology.templates.h).
+    template <typename Handler>
+    static void declare_parameters(Handler &prm);
     /// Reads subsection "Rheology"; @p filename is used in error messages.
-    void parse_parameters(dealii::ParameterHandler &prm,
-                          const std::string        &filename);
+    template <typename Handler>
+    void parse_parameters(Handler &prm, const std::string &filename);
 
     /// Inverse of the time scale d / sqrt(P / rho_s).
     double inverse_time_scale(const double P) const

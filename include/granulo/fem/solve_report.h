@@ -25,6 +25,9 @@ namespace granulo::fem
     /// and how many wall-speed evaluations the shooting took.
     bool                from_shooting         = false;
     unsigned int        shooting_evaluations  = 0;
+    /// SteadySolver::resolve: whether Newton from the previous solution
+    /// converged (false: the configured start was used, or never tried).
+    bool                warm_start            = false;
   };
 
   /// Add the iterations of one stage (continuation, fallback) to a run's

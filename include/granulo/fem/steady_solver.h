@@ -46,6 +46,27 @@ namespace granulo::fem
     /// Nonlinear solve with the configured method; returns its report.
     SolveReport solve();
 
+    /// Where resolve() starts.
+    enum class Start
+    {
+      /// setup()'s initial guess and solve()'s strategy: the same solution
+      /// as a new solver with these parameters.
+      configured,
+      /// Warm start: Newton from the current solution (at least one step,
+      /// so that a tiny parameter change still moves it), then the
+      /// configured start if that does not converge.
+      current_solution
+    };
+
+    /// Solve again with another rheology (a forward model's next
+    /// evaluation: A, nu, mu_s, b, mu_2, I_0), reusing the mesh, dofs,
+    /// constraints and sparsity of setup(). The model (local or non-local),
+    /// law, grain diameter and density must stay the same.
+    /// @p warm_iterations: Newton budget of the warm start.
+    SolveReport resolve(const Rheology &rheology,
+                        Start           start,
+                        unsigned int    warm_iterations = 8);
+
     /// Residual (with constraints of the Newton update applied) and,
     /// if @p jacobian is true, the exact Jacobian, at the current solution.
     void assemble(bool jacobian);

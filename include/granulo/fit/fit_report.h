@@ -5,6 +5,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <functional>
 #include <map>
 #include <string>
 #include <vector>
@@ -54,17 +55,26 @@ namespace granulo::fit
     bool                            plot           = true;
   };
 
-  /// Write fit.json, fit.csv, fit_curve.csv, parameters.prm and fit.png
-  /// (the last by the plot script; if python3 or matplotlib is missing or
-  /// fails, a one-line warning and "plot" in fit.json say so).
+  /// Writes parameters.prm: (fitted "Section/Entry" -> value, file).
+  using SolveParametersWriter =
+    std::function<void(const std::map<std::string, double> &, const std::string &)>;
+
+  /// Write fit.json, fit.csv, fit_curve.csv, parameters.prm (by
+  /// @p write_solve_parameters) and fit.png (by the plot script; if python3
+  /// or matplotlib is missing or fails, a one-line warning and "plot" in
+  /// fit.json say so).
   void write_fit_outputs(const FitOutcome               &outcome,
-                         dealii::ParameterHandler       &prm,
+                         const SolveParametersWriter    &write_solve_parameters,
                          double                          wall_time_s,
                          core::StagedOutputDirectory    &output);
 
+  /// A value as parameters.prm writes it (10 significant digits).
+  std::string format_entry_value(double v);
+
   /// parameters.prm of `granulo solve`: every entry of @p prm that the
   /// solve command knows (the Fit and Compare subsections dropped), with
-  /// @p entries ("Section/Entry" -> value) set.
+  /// @p entries ("Section/Entry" -> value) set (solve_parameters.cc, in
+  /// granulo-fem).
   void write_solve_parameters(dealii::ParameterHandler            &prm,
                               const std::map<std::string, double> &entries,
                               const std::string                   &file);

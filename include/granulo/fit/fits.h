@@ -5,6 +5,8 @@
 #include <granulo/fit/data_table.h>
 #include <granulo/fit/fit_report.h>
 
+#include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -42,10 +44,18 @@ namespace granulo::fit
     double                   relative_fluidity_error = 1e-3;
     double                   agreement_tolerance  = 0.25;
     bool                     plot                 = true;
+    /// profile: a forward solve near the best parameters so far (relative
+    /// step <= 1e-3) starts from the solution there (false: every solve
+    /// from the solver's own start).
+    bool                     warm_start           = true;
     std::string              prm_file;
 
-    static void declare_parameters(dealii::ParameterHandler &prm);
-    void parse_parameters(dealii::ParameterHandler &prm, const std::string &filename);
+    /// For deal.II's or granulo's own parameter reader
+    /// (source/fit/fit_parameters.templates.h).
+    template <typename Handler>
+    static void declare_parameters(Handler &prm);
+    template <typename Handler>
+    void parse_parameters(Handler &prm, const std::string &filename);
     /// "FILE: Fit/Parameters" for messages.
     std::string parameters_entry() const { return prm_file + ": Fit/Parameters"; }
   };
@@ -89,7 +99,26 @@ namespace granulo::fit
                                        double tolerance, const std::string &context);
 
   FitOutcome fit_profile(const fem::ProblemParameters &scene, const FitParameters &fit);
-  FitOutcome fit_local_rheology(const fem::ProblemParameters &scene, const FitParameters &fit);
+  /// @p start: the law and the start values (subsection Rheology).
+  FitOutcome fit_local_rheology(const fem::Rheology &start, const FitParameters &fit);
+  /// The frame of `granulo fit` in either executable: the header line,
+  /// @p fit_data (one of the fits below), the outputs in @p output_directory
+  /// (staged, committed when complete) and the summary lines. Returns the
+  /// exit code.
+  int run_fit(const FitParameters               &fit,
+              const std::string                 &output_directory,
+              const std::function<FitOutcome()> &fit_data,
+              const SolveParametersWriter       &write_solve_parameters);
+
+  /// `granulo fit` without deal.II, in the granulo executable: if the
+  /// parameter file (with @p args: FILE.prm and the overrides) asks for a
+  /// fit that needs no finite-element solver (Type = local rheology) and
+  /// sets only entries of its subsections (Fit, Material, Rheology,
+  /// Output), runs it and returns the exit code. Otherwise, and whenever
+  /// reading the file fails, returns nothing: granulo-fem then runs the
+  /// command and gives the message of record.
+  std::optional<int> run_fit_without_dealii(const std::vector<std::string> &args);
+
   FitOutcome fit_dem_fields(const fem::ProblemParameters &scene, const FitParameters &fit);
   FitOutcome fit_shear_band(const fem::ProblemParameters &scene, const FitParameters &fit);
 } // namespace granulo::fit
