@@ -41,6 +41,8 @@ add_test(NAME cli.mesh_file_bad_input
 add_test(NAME cli.example_mesh_file_annulus
          COMMAND $<TARGET_FILE:granulo> solve ${PROJECT_SOURCE_DIR}/prm/mesh-file-annulus.prm
                  --set Output/Directory=${CMAKE_CURRENT_BINARY_DIR}/mesh-file-annulus)
+add_test(NAME cli.fit_without_dealii
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/fit_without_dealii.sh $<TARGET_FILE:granulo> ${PROJECT_SOURCE_DIR})
 add_test(NAME cli.mpi_agreement
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/mpi_agreement.sh $<TARGET_FILE:granulo> ${PROJECT_SOURCE_DIR})
 # two processes on two cores
