@@ -14,6 +14,7 @@
 #include <granulo/fem/banded_lu.h>
 #include <granulo/fem/discrete_problem.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <map>
@@ -129,6 +130,16 @@ namespace granulo::fem
     banded = sparsity_pattern.bandwidth() <= 64;
     current.reinit(dof_handler.n_dofs());
     residual.reinit(dof_handler.n_dofs());
+    rigid_speeds = {0.};
+    for (const auto &w : scene.walls())
+      {
+        const double v = scene.prescribed_velocity(w.second) - rigid_velocity();
+        if (std::find(rigid_speeds.begin(), rigid_speeds.end(), v) ==
+            rigid_speeds.end())
+          rigid_speeds.push_back(v);
+      }
+    lift_index.assign(dof_handler.n_dofs(), 0);
+    lift.reinit(dof_handler.n_dofs());
     jacobian_diagonal.reinit(dof_handler.n_dofs());
   }
 
@@ -169,7 +180,7 @@ namespace granulo::fem
           dof_handler, w.second, WallValues(*this, w.second, n_components),
           boundary_values, ComponentMask(mask));
         for (const auto &bv : boundary_values)
-          u[bv.first] = bv.second;
+          u[bv.first] = use_rigid_lift ? bv.second - lift[bv.first] : bv.second;
       }
   }
 
@@ -182,6 +193,11 @@ namespace granulo::fem
     const double       u_a  = wall_velocity(gap.start_wall);
     const double       u_b  = wall_velocity(gap.end_wall);
     const unsigned int axis = gap.axis;
+    if (use_rigid_lift)
+      {
+        std::fill(lift_index.begin(), lift_index.end(), 0);
+        update_lift();
+      }
 
     wall_speed_scale = std::max(std::abs(u_a), std::abs(u_b));
     if (wall_speed_scale == 0)
@@ -224,6 +240,89 @@ namespace granulo::fem
     apply_boundary_values(current);
     if constexpr (dim == 2)
       newtonian_initial_guess();
+    recentre();
+  }
+
+  template <int dim>
+  void DiscreteProblem<dim>::update_lift()
+  {
+    for (unsigned int i = 0; i < lift.size(); ++i)
+      lift[i] = is_log_fluidity(i) ?
+                  0. :
+                  velocity_factor * rigid_speeds[lift_index[i]];
+  }
+
+  template <int dim>
+  void DiscreteProblem<dim>::recentre()
+  {
+    if (!use_rigid_lift || rigid_speeds.size() < 2)
+      return;
+    for (unsigned int i = 0; i < current.size(); ++i)
+      {
+        if (is_log_fluidity(i))
+          continue;
+        const double omega = lift[i] + current[i];
+        unsigned int nearest = lift_index[i];
+        double       distance = std::abs(current[i]);
+        for (unsigned int k = 0; k < rigid_speeds.size(); ++k)
+          {
+            const double d = std::abs(omega - velocity_factor * rigid_speeds[k]);
+            if (d < distance)
+              nearest = k, distance = d;
+          }
+        if (nearest == lift_index[i])
+          continue;
+        const double new_lift = velocity_factor * rigid_speeds[nearest];
+        // the difference of two lifts first: no precision of the unknown is
+        // lost beyond what its old representation had
+        current[i]    = (lift[i] - new_lift) + current[i];
+        lift[i]       = new_lift;
+        lift_index[i] = nearest;
+      }
+  }
+
+  template <int dim>
+  void DiscreteProblem<dim>::save(VectorType &state) const
+  {
+    if (!use_rigid_lift)
+      {
+        state = current;
+        return;
+      }
+    const unsigned int n = current.size();
+    state.reinit(2 * n);
+    for (unsigned int i = 0; i < n; ++i)
+      {
+        state[i]     = current[i];
+        state[n + i] = lift_index[i];
+      }
+  }
+
+  template <int dim>
+  void DiscreteProblem<dim>::restore(const VectorType &state)
+  {
+    if (!use_rigid_lift)
+      {
+        current = state;
+        return;
+      }
+    const unsigned int n = current.size();
+    for (unsigned int i = 0; i < n; ++i)
+      {
+        current[i]    = state[i];
+        lift_index[i] = static_cast<unsigned char>(state[n + i]);
+      }
+    update_lift();
+  }
+
+  template <int dim>
+  typename DiscreteProblem<dim>::VectorType
+  DiscreteProblem<dim>::relative_solution() const
+  {
+    VectorType u = current;
+    if (use_rigid_lift)
+      u += lift;
+    return u;
   }
 
   template <int dim>
@@ -282,6 +381,8 @@ namespace granulo::fem
         current[i] += std::log(ratio);
       else
         current[i] *= ratio;
+    if (use_rigid_lift)
+      update_lift();
     wall_speed_scale *= ratio;
     apply_boundary_values(current);
   }
@@ -295,7 +396,8 @@ namespace granulo::fem
     physics.template assemble<SparseMatrix<double>>(dof_handler,
                                                     *finite_element, u,
                                                     &constraints(frozen),
-                                                    nullptr, R, frozen_stress);
+                                                    nullptr, R, frozen_stress,
+                                                    rigid_lift());
   }
 
   template <int dim>
@@ -307,7 +409,7 @@ namespace granulo::fem
   {
     const auto &c = constraints(frozen);
     physics.assemble(dof_handler, *finite_element, u, &c, &system_matrix, R,
-                     frozen_stress);
+                     frozen_stress, rigid_lift());
     if (record_diagonal)
       for (unsigned int i = 0; i < u.size(); ++i)
         if (!c.is_constrained(i))

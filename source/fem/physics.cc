@@ -26,6 +26,55 @@ namespace granulo::fem
     constexpr double mu_smoothing = 1e-12;
   } // namespace
 
+  namespace
+  {
+    /// Adds the gradient of the piecewise-constant lift to @p grad (and
+    /// @p frozen_grad) at every quadrature point: sum_i (L_i - L_0) grad
+    /// phi_i over the omega shape functions, L_0 the cell's first omega
+    /// value. The differences are exact, so a cell whose omega dofs all
+    /// carry the same lift gets exactly 0 (summing L_i grad phi_i would
+    /// leave round-off of the order of eps L / h, which is what the lift is
+    /// there to avoid).
+    template <int dim, typename VectorType>
+    void add_lift_gradient(
+      const FEValues<dim>                        &fe_values,
+      const std::vector<types::global_dof_index> &dof_indices,
+      const VectorType                           &lift,
+      std::vector<Tensor<1, dim>>                &grad,
+      std::vector<Tensor<1, dim>>                *frozen_grad)
+    {
+      const auto &fe    = fe_values.get_fe();
+      bool        first = true, uniform = true;
+      double      L0    = 0.;
+      for (unsigned int i = 0; i < fe.n_dofs_per_cell(); ++i)
+        if (fe.system_to_component_index(i).first == omega_component)
+          {
+            const double L = lift(dof_indices[i]);
+            if (first)
+              L0 = L, first = false;
+            else if (L != L0)
+              uniform = false;
+          }
+      if (uniform)
+        return;
+      const FEValuesExtractors::Scalar omega(omega_component);
+      for (unsigned int i = 0; i < fe.n_dofs_per_cell(); ++i)
+        if (fe.system_to_component_index(i).first == omega_component)
+          {
+            const double dL = lift(dof_indices[i]) - L0;
+            if (dL == 0.)
+              continue;
+            for (unsigned int q = 0; q < grad.size(); ++q)
+              {
+                const Tensor<1, dim> g = dL * fe_values[omega].gradient(i, q);
+                grad[q] += g;
+                if (frozen_grad)
+                  (*frozen_grad)[q] += g;
+              }
+          }
+    }
+  } // namespace
+
   template <int dim>
   Physics<dim>::Physics(const ProblemParameters &parameters)
     : params(parameters)
@@ -83,7 +132,8 @@ namespace granulo::fem
                               const AffineConstraints<double> *constraints,
                               MatrixType                      *matrix,
                               VectorType                      &rhs,
-                              const VectorType *frozen_stress_ratio) const
+                              const VectorType *frozen_stress_ratio,
+                              const VectorType *rigid_lift) const
   {
     const FiniteElement<dim> *fe = &fe_base;
     const Rheology    &rh = params.rheology;
@@ -131,6 +181,9 @@ namespace granulo::fem
                                                  frozen_h);
               }
           }
+        if (rigid_lift)
+          add_lift_gradient(fe_values, dof_indices, *rigid_lift, grad_omega,
+                            frozen_stress_ratio ? &frozen_grad_omega : nullptr);
 
         for (unsigned int q = 0; q < n_q; ++q)
           {
@@ -319,6 +372,7 @@ namespace granulo::fem
                                      const AffineConstraints<double> *,
                                      SparseMatrix<double> *,
                                      Vector<double> &,
+                                     const Vector<double> *,
                                      const Vector<double> *) const;
   template void Physics<2>::assemble(const DoFHandler<2> &,
                                      const FiniteElement<2> &,
@@ -326,5 +380,6 @@ namespace granulo::fem
                                      const AffineConstraints<double> *,
                                      SparseMatrix<double> *,
                                      Vector<double> &,
+                                     const Vector<double> *,
                                      const Vector<double> *) const;
 } // namespace granulo::fem

@@ -27,7 +27,9 @@ namespace granulo::fem::postprocessing
     const auto &fe     = problem.fe();
     Vector<double> R(problem.dofs().n_dofs());
     problem.physics_of().template assemble<SparseMatrix<double>>(
-      problem.dofs(), fe, problem.solution(), nullptr, nullptr, R);
+      problem.dofs(), fe, problem.solution(), nullptr, nullptr, R,
+      static_cast<const Vector<double> *>(nullptr),
+      problem.rigid_lift());
     const FEValuesExtractors::Scalar omega(omega_component);
     const double factor =
       params.coordinate_system == CoordinateSystem::axisymmetric ? 2. * M_PI :
@@ -61,10 +63,10 @@ namespace granulo::fem::postprocessing
     const auto          &fe = problem.fe();
     const MappingQ1<dim> mapping;
     Vector<double>       values(fe.n_components());
-    VectorTools::point_value(mapping, problem.dofs(), problem.solution(), p,
-                             values);
+    const Vector<double> solution = problem.relative_solution();
+    VectorTools::point_value(mapping, problem.dofs(), solution, p, values);
     std::vector<Tensor<1, dim>> gradients(fe.n_components());
-    VectorTools::point_gradient(mapping, problem.dofs(), problem.solution(), p,
+    VectorTools::point_gradient(mapping, problem.dofs(), solution, p,
                                 gradients);
     return problem.physics_of().derive(
       p, values[omega_component] + problem.rigid_velocity(),
@@ -75,8 +77,8 @@ namespace granulo::fem::postprocessing
   std::vector<PointValues> profile(const DiscreteProblem<dim> &problem)
   {
     const auto &fe       = problem.fe();
-    const auto &solution = problem.solution();
-    const bool  nonlocal = problem.nonlocal();
+    const Vector<double> solution = problem.relative_solution();
+    const bool           nonlocal = problem.nonlocal();
     std::vector<std::pair<double, PointValues>> samples;
     const unsigned int p = fe.degree;
     const FEValuesExtractors::Scalar omega(omega_component);
@@ -213,9 +215,10 @@ namespace granulo::fem::postprocessing
     std::vector<std::string> names = {"omega_relative"};
     if (problem.nonlocal())
       names.push_back("log_g");
-    data_out.add_data_vector(problem.solution(), names);
+    const Vector<double> solution = problem.relative_solution();
+    data_out.add_data_vector(solution, names);
     const DerivedFields<dim> derived(problem);
-    data_out.add_data_vector(problem.solution(), derived);
+    data_out.add_data_vector(solution, derived);
     // refinement level of every cell
     Vector<float> level(problem.dofs().get_triangulation().n_active_cells());
     for (const auto &cell : problem.dofs().active_cell_iterators())

@@ -68,7 +68,8 @@ namespace granulo::fem
   {
     Vector<double> R(n_dofs());
     physics->template assemble<SparseMatrix<double>>(
-      problem->dofs(), problem->fe(), problem->solution(), nullptr, nullptr, R);
+      problem->dofs(), problem->fe(), problem->solution(), nullptr, nullptr, R,
+      static_cast<const Vector<double> *>(nullptr), problem->rigid_lift());
     return R;
   }
 
@@ -78,7 +79,9 @@ namespace granulo::fem
     J.reinit(problem->sparsity());
     Vector<double> R(n_dofs());
     physics->assemble(problem->dofs(), problem->fe(), problem->solution(),
-                      nullptr, &J, R);
+                      nullptr, &J, R,
+                      static_cast<const Vector<double> *>(nullptr),
+                      problem->rigid_lift());
   }
 
   template <int dim>

@@ -76,3 +76,42 @@ TEST(TwoDimensional, PressureIsLithostaticWithSurcharge)
     EXPECT_NEAR(solver.point_values(dealii::Point<2>(0.09, z)).P,
                 rho_g * (0.1 * 0.002 + 0.04 - z), 1e-9 * rho_g * 0.04);
 }
+
+TEST(TwoDimensional, SplitBottomWithTwoRigidRegionsConverges)
+{
+  // Split-bottom cell (coarse: d = 1 mm, 20 x 10 cells, H = 20 mm): a
+  // region at rest next to the inner disc and one turning with the outer
+  // ring at Omega. Written on one reference speed, the velocity differences
+  // next to the ring fall below the round-off of Omega where g is tiny, and
+  // Newton stalled at a scaled residual of 3e-9 (200 iterations, exit 3);
+  // with the 2D rigid lift it converges in 29.
+  auto p = read_prm("prm/split-bottom.prm",
+                    {"Material/Grain diameter=0.001",
+                     "Discretization/Number of cells=20",
+                     "Discretization/Number of cells along z=10",
+                     "Geometry/Height=0.02"});
+  SteadySolver<2> solver(p);
+  solver.setup();
+  const SolveReport report = solver.solve();
+  ASSERT_TRUE(report.converged) << report.failure_reason;
+  EXPECT_LT(report.residual_history.back(), 1e-12);
+  EXPECT_LE(report.iterations, 40u);
+  // torques: disc, ring, inner, outer balance
+  const auto loads = solver.wall_loads();
+  ASSERT_EQ(loads.size(), 4u);
+  double sum = 0, largest = 0;
+  for (const auto &l : loads)
+    {
+      sum += l.second;
+      largest = std::max(largest, std::abs(l.second));
+    }
+  EXPECT_LT(std::abs(sum) / largest, 1e-9);
+  // the surface turns from rest at the inner cylinder to Omega at the outer
+  // one, monotonically (an error-function band)
+  const auto   surface = solver.profile();
+  const double Omega   = 0.16;
+  EXPECT_NEAR(surface.front().omega, 0., 1e-12);
+  EXPECT_NEAR(surface.back().omega, Omega, 1e-12);
+  for (std::size_t i = 1; i < surface.size(); ++i)
+    EXPECT_GE(surface[i].omega, surface[i - 1].omega - 1e-12 * Omega);
+}

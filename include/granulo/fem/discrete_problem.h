@@ -65,7 +65,12 @@ namespace granulo::fem
     double amplitude() const override { return params.rheology.A; }
     void   set_amplitude(const double A) override { params.rheology.A = A; }
     double speed_factor() const override { return velocity_factor; }
-    void   set_speed_factor(const double f) override { velocity_factor = f; }
+    void   set_speed_factor(const double f) override
+    {
+      velocity_factor = f;
+      if (use_rigid_lift)
+        update_lift();
+    }
     void   rescale_speeds(double new_factor, double ratio) override;
     void   set_initial_guess() override;
     double velocity_scale() const override { return wall_speed_scale; }
@@ -76,6 +81,9 @@ namespace granulo::fem
     {
       params.rheology.local_regularisation = I_reg;
     }
+    void recentre() override;
+    void save(VectorType &state) const override;
+    void restore(const VectorType &state) override;
     bool line_search() const override { return params.solver.line_search; }
     bool verbose() const override { return params.solver.verbose; }
 
@@ -88,6 +96,16 @@ namespace granulo::fem
     double rigid_velocity() const;
     /// Set the wall values of @p u.
     void apply_boundary_values(VectorType &u) const;
+
+    /// 2D: the piecewise-constant lift that omega is written on (see
+    /// recentre); null in 1D, where the reference wall alone does it.
+    const VectorType *rigid_lift() const
+    {
+      return use_rigid_lift ? &lift : nullptr;
+    }
+    /// The iterate with the lift added: omega relative to the reference
+    /// wall (and ln g), for post-processing.
+    VectorType relative_solution() const;
 
     /// Constraints of an update that keeps @p frozen fixed.
     const dealii::AffineConstraints<double> &constraints(Frozen frozen) const;
@@ -137,6 +155,20 @@ namespace granulo::fem
     unsigned int                 n_linear_solves = 0;
     /// Linear solves by banded LU (narrow band: 1D) instead of UMFPACK.
     bool                         banded = false;
+
+    /// 2D: omega = lift + unknown, the lift of each omega dof one of the
+    /// rigid speeds (every wall's prescribed speed relative to the
+    /// reference wall, 0 first) times the speed factor: the one nearest to
+    /// the dof's omega at the last recentre(). A region turning rigidly
+    /// with a wall that is not the reference then has a small unknown, and
+    /// its velocity differences (which set mu where g is tiny) are not lost
+    /// below the round-off of the wall speed.
+    bool                         use_rigid_lift = dim == 2;
+    std::vector<double>          rigid_speeds;
+    std::vector<unsigned char>   lift_index;
+    VectorType                   lift;
+    /// lift = speed factor x rigid_speeds[lift_index] on the omega dofs.
+    void update_lift();
   };
 } // namespace granulo::fem
 

@@ -95,6 +95,18 @@ namespace granulo::fem
     /// Local model: inertial number of the yield-stress regularisation.
     virtual void set_local_regularisation(double I_reg) = 0;
 
+    /// Change how the iterate is represented, not what it is: a problem
+    /// that writes omega as a lift plus the unknown (DiscreteProblem in 2D:
+    /// each omega value relative to the nearest rigid wall speed, so that
+    /// both a region at rest and one turning with a wall keep relative
+    /// accuracy in their creeping tails) moves the split to the current
+    /// iterate. Newton calls it before every iteration. No-op by default.
+    virtual void recentre() {}
+    /// Copies of the iterate that survive recentre(): what save() wrote,
+    /// restore() makes the iterate again.
+    virtual void save(VectorType &state) const { state = solution(); }
+    virtual void restore(const VectorType &state) { solution() = state; }
+
     /// Solver settings every strategy reads.
     virtual bool line_search() const = 0;
     virtual bool verbose() const     = 0;

@@ -77,6 +77,11 @@ namespace granulo::fem
     /// @p frozen_stress: the stress ratio is that of this state (omega, h),
     /// the fluidity equation is then linear in g. Loops over locally owned
     /// cells only. Sets hit_jop_cap.
+    /// @p rigid_lift (2D): omega is @p u plus this piecewise-constant lift
+    /// (the rigid speeds of DiscreteProblem::recentre), for @p u and
+    /// @p frozen_stress alike; its gradient is summed as differences from
+    /// the cell's first value, so that it is exactly 0 where a cell rotates
+    /// rigidly, whatever its speed.
     template <typename MatrixType, typename VectorType>
     void assemble(const dealii::DoFHandler<dim, dim>             &dof_handler,
                   const dealii::FiniteElement<dim, dim>          &fe,
@@ -84,7 +89,8 @@ namespace granulo::fem
                   const dealii::AffineConstraints<double>        *constraints,
                   MatrixType                                     *matrix,
                   VectorType                                     &rhs,
-                  const VectorType *frozen_stress = nullptr) const;
+                  const VectorType *frozen_stress = nullptr,
+                  const VectorType *rigid_lift    = nullptr) const;
 
     /// Derived fields at a point from omega (absolute), grad omega and h.
     PointValues derive(const dealii::Point<dim>     &x,

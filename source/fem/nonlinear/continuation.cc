@@ -51,11 +51,11 @@ namespace granulo::fem::continuation
 
     // The initial guess is remade at the starting speeds, so that its
     // uniform fluidity matches them.
-    VectorType &solution = problem.solution();
     problem.set_speed_factor(speed_start);
     problem.set_initial_guess();
     problem.set_amplitude(A_start);
-    const VectorType initial_guess        = solution;
+    VectorType initial_guess;
+    problem.save(initial_guess);
     const double     start_velocity_scale = problem.velocity_scale();
 
     SolveReport    total;
@@ -68,7 +68,7 @@ namespace granulo::fem::continuation
     while (true)
       {
         const double t_next = first ? 0. : std::min(1., t + dt);
-        last_converged      = solution;
+        problem.save(last_converged);
         const double A_before     = problem.amplitude();
         const double speed_before = problem.speed_factor();
         const bool   final        = t_next >= 1.;
@@ -149,16 +149,16 @@ namespace granulo::fem::continuation
             ++smoother_starts;
             A_start *= 4.;
             problem.set_amplitude(A_start);
-            solution = initial_guess;
+            problem.restore(initial_guess);
             problem.set_velocity_scale(start_velocity_scale);
             continue;
           }
         // Back to the last converged point, with a shorter step.
-        solution = last_converged;
+        problem.restore(last_converged);
         set_amplitude(t);
         scale_speeds(t, t_next);
         // scale_speeds rescaled last_converged once more: undo by restoring.
-        solution = last_converged;
+        problem.restore(last_converged);
         dt *= 0.5;
         if (first || dt < 1e-3)
           {

@@ -34,7 +34,8 @@ namespace granulo::fem::fluidity_predictor
     // creeping tail has to move (clipped at a factor 1e-4 per step where
     // the linearisation would make g negative).
     VectorType        &solution      = problem.solution();
-    const VectorType   start         = solution;
+    VectorType         start;
+    problem.save(start);
     const unsigned int solves_before = problem.linear_solves();
     VectorType         residual(solution.size());
     problem.assemble_jacobian(solution, Frozen::none, residual);
@@ -69,7 +70,7 @@ namespace granulo::fem::fluidity_predictor
               return true;
           }
       }
-    solution = start;
+    problem.restore(start);
     return false;
   }
 

@@ -90,6 +90,7 @@ namespace granulo::fem::newton
     double                 norm = 0;
     for (unsigned int it = 0;; ++it)
       {
+        problem.recentre();
         const double alpha = step(problem, Frozen::none,
                                   it < max_iterations ? tolerance : 1e300, norm);
         report.residual_history.push_back(norm);
