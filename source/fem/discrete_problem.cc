@@ -9,6 +9,7 @@
 #include <deal.II/lac/dynamic_sparsity_pattern.h>
 #include <deal.II/lac/sparse_direct.h>
 
+#include <deal.II/numerics/solution_transfer.h>
 #include <deal.II/numerics/vector_tools.h>
 
 #include <granulo/fem/banded_lu.h>
@@ -30,6 +31,9 @@ namespace granulo::fem
     : params(parameters)
     , physics(physics)
     , scene(scene)
+    // at most one level between cells that share a vertex (adaptive
+    // refinement; no effect on the meshes of the scenes as made)
+    , triangulation(Triangulation<dim>::limit_level_difference_at_vertices)
   {}
 
   template <int dim>
@@ -75,7 +79,12 @@ namespace granulo::fem
   void DiscreteProblem<dim>::setup()
   {
     scene.make_grid(triangulation);
+    setup_dofs();
+  }
 
+  template <int dim>
+  void DiscreteProblem<dim>::setup_dofs()
+  {
     const unsigned int n_components = nonlocal() ? 2 : 1;
     finite_element = std::make_unique<FESystem<dim>>(
       FE_Q<dim>(params.discretization.degree), n_components);
@@ -84,7 +93,14 @@ namespace granulo::fem
     dof_handler.distribute_dofs(fe);
 
     const FEValuesExtractors::Scalar omega(omega_component);
+    hanging_node_constraints.clear();
+    DoFTools::make_hanging_node_constraints(dof_handler,
+                                            hanging_node_constraints);
+    hanging_node_constraints.close();
+    // Hanging nodes first: a hanging node on a wall keeps its hanging-node
+    // constraint (its masters carry the wall values).
     update_constraints.clear();
+    update_constraints.merge(hanging_node_constraints);
     for (const auto &w : scene.walls())
       {
         DoFTools::make_zero_boundary_constraints(dof_handler, w.second,
@@ -122,7 +138,12 @@ namespace granulo::fem
       }
 
     DynamicSparsityPattern dsp(dof_handler.n_dofs());
-    DoFTools::make_sparsity_pattern(dof_handler, dsp);
+    if (hanging_node_constraints.n_constraints() == 0)
+      DoFTools::make_sparsity_pattern(dof_handler, dsp);
+    else
+      // the couplings of the masters of hanging nodes
+      DoFTools::make_sparsity_pattern(dof_handler, dsp, update_constraints,
+                                      /*keep_constrained_dofs=*/true);
     sparsity_pattern.copy_from(dsp);
     system_matrix.reinit(sparsity_pattern);
     // 1D: the cell-wise numbering gives a narrow band (about two cells'
@@ -182,6 +203,23 @@ namespace granulo::fem
         for (const auto &bv : boundary_values)
           u[bv.first] = use_rigid_lift ? bv.second - lift[bv.first] : bv.second;
       }
+    // hanging nodes on the walls (and inside) follow their masters
+    hanging_node_constraints.distribute(u);
+  }
+
+  template <int dim>
+  void DiscreteProblem<dim>::refine_marked_cells()
+  {
+    SolutionTransfer<dim, VectorType> transfer(dof_handler);
+    triangulation.prepare_coarsening_and_refinement();
+    // omega with its lift: the new mesh's lift starts at 0 and is re-chosen
+    const VectorType old = relative_solution();
+    transfer.prepare_for_coarsening_and_refinement(old);
+    triangulation.execute_coarsening_and_refinement();
+    setup_dofs();
+    transfer.interpolate(old, current);
+    apply_boundary_values(current);
+    recentre();
   }
 
   template <int dim>
@@ -250,6 +288,23 @@ namespace granulo::fem
       lift[i] = is_log_fluidity(i) ?
                   0. :
                   velocity_factor * rigid_speeds[lift_index[i]];
+    // A hanging node's lift follows its masters (so that the unknown obeys
+    // the same constraints as omega), exactly their common value if they
+    // share one (a weighted sum would leave round-off there).
+    for (const auto &line : hanging_node_constraints.get_lines())
+      {
+        if (line.entries.empty())
+          continue;
+        const double first   = lift[line.entries.front().first];
+        bool         uniform = true;
+        double       sum     = 0.;
+        for (const auto &e : line.entries)
+          {
+            uniform = uniform && lift[e.first] == first;
+            sum += e.second * lift[e.first];
+          }
+        lift[line.index] = uniform ? first : sum;
+      }
   }
 
   template <int dim>
@@ -257,9 +312,10 @@ namespace granulo::fem
   {
     if (!use_rigid_lift || rigid_speeds.size() < 2)
       return;
+    const VectorType old_lift = lift;
     for (unsigned int i = 0; i < current.size(); ++i)
       {
-        if (is_log_fluidity(i))
+        if (is_log_fluidity(i) || hanging_node_constraints.is_constrained(i))
           continue;
         const double omega = lift[i] + current[i];
         unsigned int nearest = lift_index[i];
@@ -278,6 +334,13 @@ namespace granulo::fem
         current[i]    = (lift[i] - new_lift) + current[i];
         lift[i]       = new_lift;
         lift_index[i] = nearest;
+      }
+    if (hanging_node_constraints.n_constraints() > 0)
+      {
+        update_lift();
+        for (const auto &line : hanging_node_constraints.get_lines())
+          current[line.index] =
+            (old_lift[line.index] - lift[line.index]) + current[line.index];
       }
   }
 
