@@ -37,6 +37,9 @@ namespace granulo::fem
     /// and how many wall-speed evaluations the shooting took.
     bool                from_shooting         = false;
     unsigned int        shooting_evaluations  = 0;
+    /// SteadySolver::resolve: whether Newton from the previous solution
+    /// converged (false: the configured start was used, or never tried).
+    bool                warm_start            = false;
     /// Adaptive refinement: every mesh in order (empty on a fixed mesh).
     std::vector<MeshCycle> mesh_cycles;
   };
