@@ -15,6 +15,7 @@
 #include <granulo/fem/banded_lu.h>
 #include <granulo/fem/discrete_problem.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <map>
@@ -150,6 +151,16 @@ namespace granulo::fem
     banded = sparsity_pattern.bandwidth() <= 64;
     current.reinit(dof_handler.n_dofs());
     residual.reinit(dof_handler.n_dofs());
+    rigid_speeds = {0.};
+    for (const auto &w : scene.walls())
+      {
+        const double v = scene.prescribed_velocity(w.second) - rigid_velocity();
+        if (std::find(rigid_speeds.begin(), rigid_speeds.end(), v) ==
+            rigid_speeds.end())
+          rigid_speeds.push_back(v);
+      }
+    lift_index.assign(dof_handler.n_dofs(), 0);
+    lift.reinit(dof_handler.n_dofs());
     jacobian_diagonal.reinit(dof_handler.n_dofs());
   }
 
@@ -190,7 +201,7 @@ namespace granulo::fem
           dof_handler, w.second, WallValues(*this, w.second, n_components),
           boundary_values, ComponentMask(mask));
         for (const auto &bv : boundary_values)
-          u[bv.first] = bv.second;
+          u[bv.first] = use_rigid_lift ? bv.second - lift[bv.first] : bv.second;
       }
     // hanging nodes on the walls (and inside) follow their masters
     hanging_node_constraints.distribute(u);
@@ -201,12 +212,14 @@ namespace granulo::fem
   {
     SolutionTransfer<dim, VectorType> transfer(dof_handler);
     triangulation.prepare_coarsening_and_refinement();
-    transfer.prepare_for_coarsening_and_refinement(current);
+    // omega with its lift: the new mesh's lift starts at 0 and is re-chosen
+    const VectorType old = relative_solution();
+    transfer.prepare_for_coarsening_and_refinement(old);
     triangulation.execute_coarsening_and_refinement();
-    const VectorType old = current;
     setup_dofs();
     transfer.interpolate(old, current);
     apply_boundary_values(current);
+    recentre();
   }
 
   template <int dim>
@@ -218,6 +231,11 @@ namespace granulo::fem
     const double       u_a  = wall_velocity(gap.start_wall);
     const double       u_b  = wall_velocity(gap.end_wall);
     const unsigned int axis = gap.axis;
+    if (use_rigid_lift)
+      {
+        std::fill(lift_index.begin(), lift_index.end(), 0);
+        update_lift();
+      }
 
     wall_speed_scale = std::max(std::abs(u_a), std::abs(u_b));
     if (wall_speed_scale == 0)
@@ -260,6 +278,114 @@ namespace granulo::fem
     apply_boundary_values(current);
     if constexpr (dim == 2)
       newtonian_initial_guess();
+    recentre();
+  }
+
+  template <int dim>
+  void DiscreteProblem<dim>::update_lift()
+  {
+    for (unsigned int i = 0; i < lift.size(); ++i)
+      lift[i] = is_log_fluidity(i) ?
+                  0. :
+                  velocity_factor * rigid_speeds[lift_index[i]];
+    // A hanging node's lift follows its masters (so that the unknown obeys
+    // the same constraints as omega), exactly their common value if they
+    // share one (a weighted sum would leave round-off there).
+    for (const auto &line : hanging_node_constraints.get_lines())
+      {
+        if (line.entries.empty())
+          continue;
+        const double first   = lift[line.entries.front().first];
+        bool         uniform = true;
+        double       sum     = 0.;
+        for (const auto &e : line.entries)
+          {
+            uniform = uniform && lift[e.first] == first;
+            sum += e.second * lift[e.first];
+          }
+        lift[line.index] = uniform ? first : sum;
+      }
+  }
+
+  template <int dim>
+  void DiscreteProblem<dim>::recentre()
+  {
+    if (!use_rigid_lift || rigid_speeds.size() < 2)
+      return;
+    const VectorType old_lift = lift;
+    for (unsigned int i = 0; i < current.size(); ++i)
+      {
+        if (is_log_fluidity(i) || hanging_node_constraints.is_constrained(i))
+          continue;
+        const double omega = lift[i] + current[i];
+        unsigned int nearest = lift_index[i];
+        double       distance = std::abs(current[i]);
+        for (unsigned int k = 0; k < rigid_speeds.size(); ++k)
+          {
+            const double d = std::abs(omega - velocity_factor * rigid_speeds[k]);
+            if (d < distance)
+              nearest = k, distance = d;
+          }
+        if (nearest == lift_index[i])
+          continue;
+        const double new_lift = velocity_factor * rigid_speeds[nearest];
+        // the difference of two lifts first: no precision of the unknown is
+        // lost beyond what its old representation had
+        current[i]    = (lift[i] - new_lift) + current[i];
+        lift[i]       = new_lift;
+        lift_index[i] = nearest;
+      }
+    if (hanging_node_constraints.n_constraints() > 0)
+      {
+        update_lift();
+        for (const auto &line : hanging_node_constraints.get_lines())
+          current[line.index] =
+            (old_lift[line.index] - lift[line.index]) + current[line.index];
+      }
+  }
+
+  template <int dim>
+  void DiscreteProblem<dim>::save(VectorType &state) const
+  {
+    if (!use_rigid_lift)
+      {
+        state = current;
+        return;
+      }
+    const unsigned int n = current.size();
+    state.reinit(2 * n);
+    for (unsigned int i = 0; i < n; ++i)
+      {
+        state[i]     = current[i];
+        state[n + i] = lift_index[i];
+      }
+  }
+
+  template <int dim>
+  void DiscreteProblem<dim>::restore(const VectorType &state)
+  {
+    if (!use_rigid_lift)
+      {
+        current = state;
+        return;
+      }
+    const unsigned int n = current.size();
+    for (unsigned int i = 0; i < n; ++i)
+      {
+        current[i]    = state[i];
+        lift_index[i] = static_cast<unsigned char>(state[n + i]);
+      }
+    update_lift();
+  }
+
+  template <int dim>
+  typename DiscreteProblem<dim>::VectorType
+  DiscreteProblem<dim>::relative_solution() const
+  {
+    VectorType u = current;
+    if (use_rigid_lift)
+      u += lift;
+    return u;
   }
 
   template <int dim>
@@ -318,6 +444,8 @@ namespace granulo::fem
         current[i] += std::log(ratio);
       else
         current[i] *= ratio;
+    if (use_rigid_lift)
+      update_lift();
     wall_speed_scale *= ratio;
     apply_boundary_values(current);
   }
@@ -331,7 +459,8 @@ namespace granulo::fem
     physics.template assemble<SparseMatrix<double>>(dof_handler,
                                                     *finite_element, u,
                                                     &constraints(frozen),
-                                                    nullptr, R, frozen_stress);
+                                                    nullptr, R, frozen_stress,
+                                                    rigid_lift());
   }
 
   template <int dim>
@@ -343,7 +472,7 @@ namespace granulo::fem
   {
     const auto &c = constraints(frozen);
     physics.assemble(dof_handler, *finite_element, u, &c, &system_matrix, R,
-                     frozen_stress);
+                     frozen_stress, rigid_lift());
     if (record_diagonal)
       for (unsigned int i = 0; i < u.size(); ++i)
         if (!c.is_constrained(i))

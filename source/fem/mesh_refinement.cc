@@ -82,7 +82,7 @@ namespace granulo::fem
     Vector<float> error_indicator(const DiscreteProblem<dim>     &problem,
                                   const MeshRefinementParameters &parameters)
     {
-      return indicator<dim>(problem, problem.solution(), parameters);
+      return indicator<dim>(problem, problem.relative_solution(), parameters);
     }
 
     template <int dim>
