@@ -27,7 +27,9 @@ one_line_error() { # stderr file: exactly one line, starting "granulo: error:"
 }
 no_staging() { ! find . -maxdepth 1 -name '.*partial*' | grep -q .; }
 
-# kill -9 once the run's staging folder exists (it is made before any work).
+# kill -9 once the run's staging folder exists (it is made before any work)
+# and, with KILL_AFTER=file, once that file exists too: on a loaded machine
+# 0.3 s may not reach the first checkpoint.
 kill_when_staging() { # name-of-output-folder command...
   local name=$1
   shift
@@ -37,6 +39,12 @@ kill_when_staging() { # name-of-output-folder command...
     ls -d ".$name.partial-$pid" > /dev/null 2>&1 && break
     sleep 0.05
   done
+  if [ -n "${KILL_AFTER:-}" ]; then
+    for _ in $(seq 1200); do
+      [ -f "$KILL_AFTER" ] && break
+      sleep 0.05
+    done
+  fi
   sleep 0.3
   kill -9 $pid 2> /dev/null
   wait $pid 2> /dev/null
@@ -60,7 +68,10 @@ else fail "solve after the kill: $(cat stderr.txt)"; fi
 "$granulo" "${dem[@]}" --set "Integration/Number of steps=200" --set Output/Directory=dres \
   > /dev/null 2>&1
 before=$(md5sum dres/summary.json dres/profile.csv)
-if kill_when_staging dres "${dem[@]}" --set "Integration/Number of steps=2000000" \
+# The short run's own checkpoint (if any) has other sampling and cannot be
+# restarted by the long run: only the killed run's checkpoint is tested.
+rm -f dres.checkpoint
+if KILL_AFTER=dres.checkpoint kill_when_staging dres "${dem[@]}" --set "Integration/Number of steps=2000000" \
      --set "Checkpoint/Interval=200" --set Output/Directory=dres &&
    [ "$(md5sum dres/summary.json dres/profile.csv)" = "$before" ] && [ -f dres.checkpoint ]; then
   pass "dem killed mid-way: previous results intact, a checkpoint on disk"

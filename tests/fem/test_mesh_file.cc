@@ -8,10 +8,9 @@
 // ask 1e-6 relative (measured: up to a few 1e-8). Also: the extent, H and the
 // walls completed from the mesh.
 
-#include <deal.II/base/parameter_handler.h>
-
-#include <granulo/core/parameter_io.h>
 #include <granulo/fem/steady_solver.h>
+
+#include "read_problem_parameters.h"
 
 #include <gtest/gtest.h>
 
@@ -19,20 +18,10 @@
 #include <iostream>
 
 using namespace granulo::fem;
+using granulo::fem::testing::read_prm;
 
 namespace
 {
-  ProblemParameters read_prm(const std::string &file, const std::vector<std::string> &overrides)
-  {
-    dealii::ParameterHandler prm;
-    ProblemParameters::declare_parameters(prm);
-    granulo::core::read_parameters(prm, file, overrides);
-    ProblemParameters p;
-    p.parse_parameters(prm, file);
-    p.solver.verbose = false;
-    return p;
-  }
-
   struct Result
   {
     std::map<std::string, double> torques;

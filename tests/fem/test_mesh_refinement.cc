@@ -3,31 +3,19 @@
 // each refined mesh starts Newton close to convergence, and the adaptive
 // mesh reaches the torque of a fine uniform mesh with fewer unknowns.
 
-#include <deal.II/base/parameter_handler.h>
-
-#include <granulo/core/parameter_io.h>
 #include <granulo/fem/steady_solver.h>
+
+#include "read_problem_parameters.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 
 using namespace granulo::fem;
+using granulo::fem::testing::read_prm;
 
 namespace
 {
-  ProblemParameters read_prm(const std::string              &file,
-                             const std::vector<std::string> &overrides = {})
-  {
-    dealii::ParameterHandler prm;
-    ProblemParameters::declare_parameters(prm);
-    granulo::core::read_parameters(prm, file, overrides);
-    ProblemParameters p;
-    p.parse_parameters(prm, file);
-    p.solver.verbose = false;
-    return p;
-  }
-
   struct Result
   {
     SolveReport                   report;

@@ -2,10 +2,9 @@
 // (g = g_loc), the closed-form local Couette solution (DESIGN 3.1) and the
 // independent Riccati-sweep reference of validation/couette-1d (DESIGN 3.2).
 
-#include <deal.II/base/parameter_handler.h>
-
-#include <granulo/core/parameter_io.h>
 #include <granulo/fem/steady_solver.h>
+
+#include "read_problem_parameters.h"
 
 #include <gtest/gtest.h>
 
@@ -15,21 +14,10 @@
 #include <sstream>
 
 using namespace granulo::fem;
+using granulo::fem::testing::read_prm;
 
 namespace
 {
-  ProblemParameters read_prm(const std::string              &file,
-                             const std::vector<std::string> &overrides = {})
-  {
-    dealii::ParameterHandler prm;
-    ProblemParameters::declare_parameters(prm);
-    granulo::core::read_parameters(prm, file, overrides);
-    ProblemParameters p;
-    p.parse_parameters(prm, file);
-    p.solver.verbose = false;
-    return p;
-  }
-
   struct Reference
   {
     std::map<std::string, double> meta;

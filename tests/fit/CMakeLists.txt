@@ -1,3 +1,3 @@
 granulo_add_gtest(fit_tests
   test_fits.cc)
-target_link_libraries(fit_tests granulo_fit granulo_fem granulo_core_dealii granulo_core)
+target_link_libraries(fit_tests granulo_test_parameters granulo_fit granulo_fem granulo_core_dealii granulo_core)

@@ -10,6 +10,8 @@
 #include <granulo/fit/data_table.h>
 #include <granulo/fit/fits.h>
 
+#include "read_problem_parameters.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -26,13 +28,7 @@ namespace
 {
   fem::ProblemParameters couette(const std::vector<std::string> &overrides = {})
   {
-    dealii::ParameterHandler prm;
-    fem::ProblemParameters::declare_parameters(prm);
-    core::read_parameters(prm, "prm/couette-1d-nonlocal.prm", overrides);
-    fem::ProblemParameters p;
-    p.parse_parameters(prm, "prm/couette-1d-nonlocal.prm");
-    p.solver.verbose = false;
-    return p;
+    return fem::testing::read_prm("prm/couette-1d-nonlocal.prm", overrides);
   }
 
   std::string temp_file(const std::string &name)
