@@ -94,12 +94,25 @@ namespace
     return {size > 0 ? size : 1, rank > 0 ? rank : 0};
   }
 
-  /// granulo fit and granulo compare run in one process: their forward
-  /// models are serial (the 1D solver), and N copies would only repeat the
-  /// same work and write the same output folder. Under a launcher with
-  /// more than one process, process 0 refuses with one line and the others
-  /// end silently, all with exit code 1, before anything is read or written.
-  void refuse_mpi_launch(const std::string &command)
+  /// Why a command runs in one process only, or nullptr if it is MPI-aware
+  /// (`solve`). granulo fit and granulo compare: their forward models are
+  /// serial (the 1D solver); granulo dem: it parallelises with OpenMP
+  /// threads within one process. N copies would only repeat the same work
+  /// and write the same output folder (and checkpoint).
+  const char *one_process_reason(const std::string &command)
+  {
+    if (command == "fit" || command == "compare")
+      return "its forward model is the serial 1D solver";
+    if (command == "dem")
+      return "it uses the cores of one machine through OpenMP threads, "
+             "see Integration/Threads";
+    return nullptr;
+  }
+
+  /// Under a launcher with more than one process, a one-process command
+  /// refuses: process 0 with one line, the others silently, all with exit
+  /// code 1, before anything is read or written.
+  void refuse_mpi_launch(const std::string &command, const char *reason)
   {
     const auto [size, rank] = mpi_world_from_environment();
     if (size <= 1)
@@ -107,7 +120,7 @@ namespace
     if (rank != 0)
       std::exit(1);
     throw granulo::core::InputError(
-      "granulo " + command + " runs in one process (its forward model is the serial 1D solver): "
+      "granulo " + command + " runs in one process (" + reason + "): "
       "start it without mpirun (mpirun started " + std::to_string(size) + " processes)");
   }
 
@@ -179,8 +192,9 @@ int main(int argc, char **argv)
     const Listed *command = find_command(commands, print ? args[1] : args[0]);
     if (!command)
       throw granulo::core::InputError("unknown command '" + args[0] + "' (see granulo --help)");
-    if (!print && (command->name == "fit" || command->name == "compare"))
-      refuse_mpi_launch(command->name);
+    if (!print)
+      if (const char *reason = one_process_reason(command->name))
+        refuse_mpi_launch(command->name, reason);
     if (command->fem)
       {
         // a local-rheology fit needs no deal.II: run here, in milliseconds

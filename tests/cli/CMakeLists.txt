@@ -49,9 +49,12 @@ add_test(NAME cli.mpi_agreement_split_bottom
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/mpi_agreement.sh $<TARGET_FILE:granulo> ${PROJECT_SOURCE_DIR} split-bottom)
 # two processes on two cores
 set_tests_properties(cli.mpi_agreement cli.mpi_agreement_split_bottom PROPERTIES PROCESSORS 2)
+# commands that run in one process refuse mpirun -np 2
 add_test(NAME cli.fit_mpi
-         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/fit_mpi.sh $<TARGET_FILE:granulo> ${PROJECT_SOURCE_DIR})
-set_tests_properties(cli.fit_mpi PROPERTIES PROCESSORS 2)
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/one_process_mpi.sh $<TARGET_FILE:granulo> ${PROJECT_SOURCE_DIR} fit)
+add_test(NAME cli.dem_mpi
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/one_process_mpi.sh $<TARGET_FILE:granulo> ${PROJECT_SOURCE_DIR} dem)
+set_tests_properties(cli.fit_mpi cli.dem_mpi PROPERTIES PROCESSORS 2)
 # 2D local model (one unknown: DataOut passes scalar inputs to the derived
 # fields; writing solution.vtu used to abort)
 add_test(NAME cli.example_thesis_cell_local
