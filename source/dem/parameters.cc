@@ -159,6 +159,14 @@ namespace granulo::dem
                       "turning with the bottom plate at Bottom angular velocity (then the "
                       "grains at the inner cylinder move at Omega R_in, the start of thesis "
                       "Eq. 4.1).");
+    prm.declare_entry("Top plate rings", "1", Integer(1, 64),
+                      "annular-bottom: the rough top plate is made of this many concentric "
+                      "rings of its rows of spheres (inner to outer), each moving along z on "
+                      "its own under Loading/Confining pressure times its share of the "
+                      "annulus. 1: one rigid plate, which rests on the grains wedged at its "
+                      "edges against the stationary cylinders and can leave the interior "
+                      "almost unloaded; with rings, every ring presses with the confining "
+                      "pressure.");
     prm.declare_entry("Outer wall", "pressure", Selection("pressure|fixed"),
                       "pressure: the outer radius is servoed to Loading/Confining pressure; "
                       "fixed: the servo compacts the loose packing until the wall reaches "
@@ -329,6 +337,7 @@ namespace granulo::dem
     p.outer_wall_servo       = prm.get("Outer wall") == "pressure";
     p.bottom_angular_velocity = prm.get_double("Bottom angular velocity");
     p.inner_cylinder_with_bottom = prm.get("Inner cylinder") == "with-bottom";
+    p.top_plate_rings            = static_cast<unsigned int>(prm.get_integer("Top plate rings"));
     prm.leave_subsection();
 
     prm.enter_subsection("LAMMPS");

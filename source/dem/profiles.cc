@@ -433,7 +433,6 @@ namespace granulo::dem
     // annulus: the cylinders' area is over the grains' height, the plates'
     // between the cylinders).
     const bool plates = !scene.wall_normal_axis.empty();
-    const auto [r_lo, r_hi] = plates ? profile_bounds(scene) : std::pair<double, double>{0, 0};
     const auto [z_lo, z_hi] = plates ? profile_z_bounds(scene) : std::pair<double, double>{0, 0};
     for (std::size_t w = 0; w < n_walls; ++w)
       {
@@ -452,6 +451,7 @@ namespace granulo::dem
         o.normal_force = -side * o.normal_force;
         if (axis == 2)
           {
+            const auto [r_lo, r_hi] = plate_span(scene, static_cast<int>(w));
             o.area = M_PI * (r_hi * r_hi - r_lo * r_lo);
             o.arm  = 2.0 / 3.0 * (r_hi * r_hi * r_hi - r_lo * r_lo * r_lo) / (r_hi * r_hi - r_lo * r_lo);
           }

@@ -616,6 +616,8 @@ namespace granulo::dem
           total[w].add(b[w]);
       auto name = [&](std::size_t w) -> std::string {
         const int k = static_cast<int>(w);
+        if (is_top_wall(s, k) && s.n_top_rings > 1)
+          return "top-ring-" + std::to_string(k - s.top_wall + 1);
         return k == s.inner_wall ? "inner" : k == s.outer_wall ? "outer" : k == s.bottom_wall ? "bottom" :
                k == s.top_wall   ? "top" : "frozen";
       };
@@ -664,7 +666,8 @@ namespace granulo::dem
           "one sphere radius from the wall's sphere centres towards the grains; normal_stress = "
           "normal force / surface area; shear_stress = |torque| / (lever arm x area) "
           "(annulus: the surface radius of a cylinder, 2/3 (b^3 - a^3)/(b^2 - a^2) of a plate "
-          "between the cylinder surfaces a, b) or |flow force| / area; stress_ratio = shear / normal stress; torque about "
+          "between the cylinder surfaces a, b; a ring top-ring-K of a top plate made of rings, "
+          "numbered from the inside out: between the radii where it meets its neighbours) or |flow force| / area; stress_ratio = shear / normal stress; torque about "
           "the axis in N m (annulus); grain_velocity: mass-weighted flow velocity of the grains "
           "touching the wall, wall_velocity: the wall's at those grains, slip = wall - grain";
     }

@@ -194,11 +194,23 @@ namespace granulo::dem
     /// height z (jitter of a quarter diameter): rings from radius r_lo to
     /// r_hi at equal spacing of at least d, each with as many spheres as fit
     /// at spacing d or more, the rings at random phases.
-    void add_rough_disc(Particles &p, double r_lo, double r_hi, double z, double d,
-                        double density, int group, std::mt19937_64 &rng)
+    /// A rough disc of rows of spheres from r_lo to r_hi (centres) at
+    /// height z (jitter +- d/8). With n_rings > 1 its rows are split, from
+    /// the inside out, into that many consecutive runs of rows (as equal as
+    /// possible), ring k in group `group + k`. Returns the radii where the
+    /// rings meet (midway between their rows; empty for one ring).
+    std::vector<double> add_rough_disc(Particles &p, double r_lo, double r_hi, double z, double d,
+                                       double density, int group, std::mt19937_64 &rng,
+                                       int n_rings = 1)
     {
       const int    n_gaps  = std::max(0, static_cast<int>(std::floor((r_hi - r_lo) / d)));
       const double spacing = n_gaps > 0 ? (r_hi - r_lo) / n_gaps : 0.0;
+      const int    n_rows  = n_gaps + 1;
+      auto ring_of = [&](int row) { return row * n_rings / n_rows; };
+      std::vector<double> boundaries;
+      for (int k = 1; k < n_rows; ++k)
+        if (ring_of(k) != ring_of(k - 1))
+          boundaries.push_back(r_lo + (k - 0.5) * spacing);
       for (int k = 0; k <= n_gaps; ++k)
         {
           const double r     = r_lo + k * spacing;
@@ -208,9 +220,10 @@ namespace granulo::dem
             {
               const double t = phase + 2 * M_PI * a / n;
               p.add({r * std::cos(t), r * std::sin(t), z + 0.25 * d * (uniform(rng) - 0.5)}, d,
-                    density, 2, group);
+                    density, 2, group + ring_of(k));
             }
         }
+      return boundaries;
     }
 
     void check_box(const Scene &s, const RunParameters &prm, double skin)
@@ -465,16 +478,30 @@ namespace granulo::dem
             box.periodic  = {{false, false, false}};
             box.lo        = {-R_out - dw, -R_out - dw, -dw};
             box.length    = {2 * R_out + 2 * dw, 2 * R_out + 2 * dw, z_top + 3 * dw};
-            sim.walls.resize(4);
+            const int n_rings = static_cast<int>(prm.top_plate_rings);
+            const int n_rows  = static_cast<int>(std::floor((R_out - R_in - 2 * dw) / dw)) + 1;
+            if (n_rings > n_rows)
+              fail(prm, "Annular/Top plate rings",
+                   std::to_string(n_rings) + " rings, but the top plate has only " +
+                     std::to_string(n_rows) + " rows of spheres");
+            sim.walls.resize(3 + static_cast<std::size_t>(n_rings));
             s.inner_wall  = 0;
             s.outer_wall  = 1;
             s.bottom_wall = 2;
             s.top_wall    = 3;
-            s.wall_normal_axis = {1, 1, 2, 2};
+            s.n_top_rings = n_rings;
+            s.wall_normal_axis.assign(sim.walls.size(), 2);
+            s.wall_normal_axis[0] = s.wall_normal_axis[1] = 1;
             add_cylinder(sim.particles, box, R_in, dw, prm.density, 0);
             add_cylinder(sim.particles, box, R_out, dw, prm.density, 1);
             add_rough_disc(sim.particles, R_in + dw, R_out - dw, 0.0, dw, prm.density, 2, rng);
-            add_rough_disc(sim.particles, R_in + dw, R_out - dw, z_top, dw, prm.density, 3, rng);
+            const auto meet =
+              add_rough_disc(sim.particles, R_in + dw, R_out - dw, z_top, dw, prm.density, 3, rng, n_rings);
+            // The part of the annulus (between the cylinder surfaces a, b)
+            // each ring presses on.
+            s.top_ring_radii = {a};
+            s.top_ring_radii.insert(s.top_ring_radii.end(), meet.begin(), meet.end());
+            s.top_ring_radii.push_back(b);
             sim.walls[0].radius = R_in;
             sim.walls[1].radius = R_out;
             if (prm.inner_cylinder_with_bottom)
@@ -485,12 +512,16 @@ namespace granulo::dem
             WallGroup &bottom       = sim.walls[2];
             bottom.motion           = WallGroup::Motion::rotating;
             bottom.angular_velocity = prm.bottom_angular_velocity;
-            WallGroup &top      = sim.walls[3];
-            top.load_controlled = true;
-            top.load_axis       = 2;
-            top.target_pressure = prm.pressure;
-            top.load_area       = area;
-            top.max_speed       = std::sqrt(prm.pressure / prm.density);
+            for (int k = 0; k < n_rings; ++k)
+              {
+                WallGroup &top      = sim.walls[3 + static_cast<std::size_t>(k)];
+                const double r0 = s.top_ring_radii[k], r1 = s.top_ring_radii[k + 1];
+                top.load_controlled = true;
+                top.load_axis       = 2;
+                top.target_pressure = prm.pressure;
+                top.load_area       = n_rings == 1 ? area : M_PI * (r1 * r1 - r0 * r0);
+                top.max_speed       = std::sqrt(prm.pressure / prm.density);
+              }
             insert_randomly(sim.particles, box, d, prm.density,
                             [&](double r, std::size_t) {
                               const double lo = a + r, hi = b - r;
@@ -595,6 +626,21 @@ namespace granulo::dem
       }
   }
 
+  bool is_top_wall(const Scene &s, int group)
+  {
+    return s.top_wall >= 0 && group >= s.top_wall && group < s.top_wall + s.n_top_rings;
+  }
+
+  std::pair<double, double> plate_span(const Scene &s, int group)
+  {
+    if (s.top_ring_radii.size() > 2 && is_top_wall(s, group))
+      {
+        const auto k = static_cast<std::size_t>(group - s.top_wall);
+        return {s.top_ring_radii[k], s.top_ring_radii[k + 1]};
+      }
+    return profile_bounds(s);
+  }
+
   std::pair<double, double> profile_z_bounds(const Scene &s)
   {
     if (s.type != SceneType::annular_bottom)
@@ -606,7 +652,7 @@ namespace granulo::dem
     for (std::size_t i = 0; i < p.size(); ++i)
       {
         const int g = p.wall_group[i];
-        if (g == s.bottom_wall || g == s.top_wall)
+        if (g == s.bottom_wall || is_top_wall(s, g))
           {
             const int k = g == s.bottom_wall ? 0 : 1;
             z[k] += p.position[i].z;

@@ -7,6 +7,8 @@
 
 #include "run_helpers.h"
 
+#include <granulo/core/input_error.h>
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -172,4 +174,142 @@ TEST(dem_annular_bottom, GridBinsTileTheCell)
         EXPECT_NEAR(o.coordinate, r_lo + (kr + 0.5) * (r_hi - r_lo) / 4, 1e-12);
         EXPECT_NEAR(o.z, z_lo + (kz + 0.5) * (z_hi - z_lo) / 3, 1e-12);
       }
+}
+
+// A top plate of rings (Annular/Top plate rings = 3): the same spheres at
+// the same places as the one-piece plate (same random draws), split by
+// rows from the inside out into three wall groups of consecutive rows
+// (groups 3, 4, 5, two rows each here), each ring's spheres inside the
+// part of the annulus it presses on (radii midway between the rows where
+// rings meet), those parts tiling the annulus between the cylinder
+// surfaces, and each ring load-controlled on its own part.
+TEST(dem_annular_bottom, TopPlateRingsSplitThePlate)
+{
+  auto prm = small_cell("bottom-rings");
+  Scene one = build_scene(prm);
+  prm.top_plate_rings = 3;
+  Scene rings = build_scene(prm);
+  const auto &p1 = one.sim.particles, &p3 = rings.sim.particles;
+  ASSERT_EQ(p1.size(), p3.size());
+  ASSERT_EQ(one.sim.walls.size(), 4u);
+  ASSERT_EQ(rings.sim.walls.size(), 6u);
+  EXPECT_EQ(rings.top_wall, 3);
+  EXPECT_EQ(rings.n_top_rings, 3);
+  const double dw = prm.small_diameter;
+  const double a = prm.inner_radius + 0.5 * dw, b = prm.outer_radius - 0.5 * dw;
+  const auto &edges = rings.top_ring_radii;
+  ASSERT_EQ(edges.size(), 4u);
+  EXPECT_NEAR(edges.front(), a, 1e-15);
+  EXPECT_NEAR(edges.back(), b, 1e-15);
+  // rows from R_in + d_S = 12 mm to R_out - d_S = 23 mm: floor(11 / 2) = 5
+  // gaps of 2.2 mm, 6 rows; rings of rows {0,1}, {2,3}, {4,5}, meeting at
+  // 1.5 and 3.5 spacings: 15.3 and 19.7 mm
+  EXPECT_NEAR(edges[1], 0.0153, 1e-15);
+  EXPECT_NEAR(edges[2], 0.0197, 1e-15);
+  std::vector<Vec3> by_id(p1.size());
+  std::vector<int>  group_by_id(p1.size());
+  for (std::size_t i = 0; i < p1.size(); ++i)
+    {
+      by_id[static_cast<std::size_t>(p1.id[i] - 1)]       = p1.position[i];
+      group_by_id[static_cast<std::size_t>(p1.id[i] - 1)] = p1.wall_group[i];
+    }
+  std::size_t n_ring[3] = {0, 0, 0};
+  double      mass[3]   = {0, 0, 0};
+  for (std::size_t i = 0; i < p3.size(); ++i)
+    {
+      const auto k = static_cast<std::size_t>(p3.id[i] - 1);
+      EXPECT_EQ(norm_square(p3.position[i] - by_id[k]), 0);
+      const int g = p3.wall_group[i];
+      if (group_by_id[k] != 3)
+        {
+          EXPECT_EQ(g, group_by_id[k]);
+          continue;
+        }
+      ASSERT_GE(g, 3);
+      ASSERT_LE(g, 5);
+      EXPECT_TRUE(is_top_wall(rings, g));
+      const double r = std::hypot(p3.position[i].x, p3.position[i].y);
+      EXPECT_GT(r, edges[static_cast<std::size_t>(g - 3)]);
+      EXPECT_LT(r, edges[static_cast<std::size_t>(g - 2)]);
+      ++n_ring[g - 3];
+      mass[g - 3] += p3.mass[i];
+    }
+  EXPECT_FALSE(is_top_wall(rings, 2));
+  EXPECT_FALSE(is_top_wall(rings, 6));
+  double area = 0;
+  for (int k = 0; k < 3; ++k)
+    {
+      const WallGroup &w = rings.sim.walls[3 + static_cast<std::size_t>(k)];
+      EXPECT_GT(n_ring[k], 0u);
+      EXPECT_TRUE(w.load_controlled);
+      EXPECT_EQ(w.load_axis, 2);
+      EXPECT_EQ(w.target_pressure, prm.pressure);
+      EXPECT_NEAR(w.total_mass, mass[k], 1e-12 * mass[k]);
+      EXPECT_NEAR(w.load_area, M_PI * (edges[k + 1] * edges[k + 1] - edges[k] * edges[k]), 1e-18);
+      const auto [lo, hi] = plate_span(rings, 3 + k);
+      EXPECT_EQ(lo, edges[k]);
+      EXPECT_EQ(hi, edges[k + 1]);
+      area += w.load_area;
+    }
+  EXPECT_NEAR(area, M_PI * (b * b - a * a), 1e-12 * area);
+  EXPECT_NEAR(one.sim.walls[3].load_area, M_PI * (b * b - a * a), 1e-15);
+  // the bottom plate presses on the whole annulus
+  const auto [lo, hi] = plate_span(rings, 2);
+  EXPECT_NEAR(lo, a, 1e-12);
+  EXPECT_NEAR(hi, b, 1e-12);
+  // more rings than rows: refused
+  prm.top_plate_rings = 8;
+  EXPECT_THROW(build_scene(prm), granulo::core::InputError);
+}
+
+// The rings move on their own: a grain pressed up into one sphere of the
+// inner ring by an overlap delta (at rest, so the contact force is
+// k_n delta along the line of centres) pushes that ring only. After the
+// force pass the ring feels k_n delta along z (times the cosine of the
+// line of centres, here vertical) and accelerates at
+// (k_n delta - P A_0) / M_0 - g, the two other rings in free fall at
+// -P A_k / M_k - g, and the wall sample gives each ring its own area.
+TEST(dem_annular_bottom, TopPlateRingsMoveOnTheirOwn)
+{
+  auto prm            = small_cell("bottom-rings-move");
+  prm.gravity         = {0, 0, -9.81};
+  prm.top_plate_rings = 3;
+  Scene s             = build_scene(prm);
+  auto &sim = s.sim;
+  auto &p   = sim.particles;
+  // the inner ring's sphere and the free grain nearest to it in the plane
+  std::size_t wall = p.size(), grain = p.size();
+  for (std::size_t i = 0; i < p.size() && wall == p.size(); ++i)
+    if (p.wall_group[i] == 3)
+      wall = i;
+  ASSERT_LT(wall, p.size());
+  for (std::size_t i = 0; i < p.size() && grain == p.size(); ++i)
+    if (p.is_free(i))
+      grain = i;
+  const double delta = 1e-5;
+  const Vec3   xw    = p.position[wall];
+  p.position[grain]  = {xw.x, xw.y, xw.z - (p.radius[wall] + p.radius[grain] - delta)};
+  p.velocity[grain]  = Vec3();
+  p.omega[grain]     = Vec3();
+  // (no other grain touches the top plate: the loose packing lies below it)
+  sim.initialize(prm.skin * prm.large_diameter);
+  const double g = 9.81;
+  for (int k = 0; k < 3; ++k)
+    {
+      const WallGroup &w = sim.walls[3 + static_cast<std::size_t>(k)];
+      const double     f = k == 0 ? prm.contact.normal_stiffness * delta : 0.0;
+      EXPECT_NEAR(w.total_force.z, f, 1e-9 * prm.contact.normal_stiffness * delta) << "ring " << k;
+      EXPECT_NEAR(w.load_acceleration, (f - prm.pressure * w.load_area) / w.total_mass - g,
+                  1e-9 * prm.pressure * w.load_area / w.total_mass)
+        << "ring " << k;
+    }
+  const auto sample = sample_walls(s);
+  ASSERT_EQ(sample.size(), 6u);
+  for (int k = 0; k < 3; ++k)
+    {
+      const auto [lo, hi] = plate_span(s, 3 + k);
+      EXPECT_NEAR(sample[3 + static_cast<std::size_t>(k)].area, M_PI * (hi * hi - lo * lo), 1e-18);
+    }
+  EXPECT_NEAR(sample[3].normal_force, prm.contact.normal_stiffness * delta, 1e-6);
+  EXPECT_EQ(sample[4].normal_force, 0);
 }

@@ -82,6 +82,10 @@ namespace granulo::dem
     double bottom_angular_velocity = 2;
     /// annular-bottom: the inner cylinder turns with the bottom plate.
     bool   inner_cylinder_with_bottom = false;
+    /// annular-bottom: the top plate is this many concentric rings, each
+    /// carrying the confining pressure over its own share of the annulus
+    /// (1: one rigid plate).
+    unsigned int top_plate_rings = 1;
 
     // LAMMPS interoperability
     std::string         data_file, dump_file, contact_dump_file;

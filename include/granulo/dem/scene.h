@@ -42,6 +42,12 @@ namespace granulo::dem
     double          large_radius  = std::numeric_limits<double>::infinity();
     double          density       = 0;
     int bottom_wall = -1, top_wall = -1, inner_wall = -1, outer_wall = -1;
+    /// annular-bottom: the top plate is wall groups top_wall ..
+    /// top_wall + n_top_rings - 1 (rings from the inside out), ring k
+    /// pressing on the annulus top_ring_radii[k] .. top_ring_radii[k + 1]
+    /// (from the inner to the outer cylinder surface).
+    int                 n_top_rings = 1;
+    std::vector<double> top_ring_radii;
     /// annular, fixed outer wall: the radius at which its servo stops.
     double outer_radius_final = 0;
     /// Fixed profile bounds along the gradient (LAMMPS scenes).
@@ -80,6 +86,11 @@ namespace granulo::dem
   /// Profile range along z of a 2D (r, z) grid: from the bottom plate's
   /// surface to the top plate's.
   std::pair<double, double> profile_z_bounds(const Scene &scene);
+  /// Whether wall group @p group is (a ring of) the top plate.
+  bool is_top_wall(const Scene &scene, int group);
+  /// Radial range a plate presses on: a top ring its own part of the
+  /// annulus, any other plate the whole annulus between the cylinders.
+  std::pair<double, double> plate_span(const Scene &scene, int group);
 
   /// Nominal shear strain and shear rate of the scene.
   double scene_strain(const Scene &scene);
