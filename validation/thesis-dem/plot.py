@@ -6,7 +6,8 @@ results.csv (lambda per layer beside the thesis value).
 
 usage: plot.py [VARIANT]   (VARIANT = with-bottom: data/with-bottom/,
                             output/fit-with-bottom-*/, profiles-with-bottom.png,
-                            results-with-bottom.csv)"""
+                            results-with-bottom.csv; VARIANT = one-plate: the
+                            same for the one-piece top plate)"""
 import csv
 import json
 import math
@@ -57,8 +58,9 @@ for ax in (a, b):
     ax.set_ylabel("$v_\\theta$ [m/s]")
 b.set_yscale("log")
 a.legend(fontsize=7)
-fig.suptitle("bottom-driven annulus (R = 20-35 mm, bottom%s at 10 rad/s, P = 10 kPa on the top plate, $d_L/d_S$ = 1.5)"
-             % (" and inner cylinder" if variant else ""), fontsize=9)
+plate = {"": "6 top rings", "one-plate": "one-piece top plate", "with-bottom": "one-piece top plate"}[variant]
+fig.suptitle("bottom-driven annulus (R = 20-35 mm, bottom%s at 10 rad/s, P = 10 kPa, %s, $d_L/d_S$ = 1.5)"
+             % (" and inner cylinder" if variant == "with-bottom" else "", plate), fontsize=9)
 fig.tight_layout()
 fig.savefig(os.path.join(here, "profiles%s.png" % suffix), dpi=120)
 with open(os.path.join(here, "results%s.csv" % suffix), "w", newline="") as f:
