@@ -14,7 +14,13 @@ means of w_L and of gamma_dot d_S (R - 1) over those bins and their
 ratio, and A of the bin-by-bin fit w_L = A gamma_dot d_S (R - 1), with
 block errors. The runs go as concurrent one-thread processes.
 
-usage: validation/segregation/run.py [--build build] [--jobs 3]
+With --seeds 1,2,3 every size ratio runs once per packing seed
+(Particles/Random seed; folders R<ratio>-s<seed>, data/profile_R<ratio>-s<seed>.csv,
+seed 1 keeps the old names) and results_seeds.csv has one row per ratio and
+seed plus, per ratio, the mean of A and of the ratio over the seeds with
+the standard error of that mean (scatter across seeds / sqrt(n)).
+
+usage: validation/segregation/run.py [--build build] [--jobs 3] [--seeds 1]
 """
 import argparse, csv, json, math, os, subprocess, tempfile
 from concurrent.futures import ThreadPoolExecutor
@@ -30,6 +36,7 @@ ap.add_argument("--prep-strain", type=float, default=0.5)
 ap.add_argument("--steps", type=int, default=150000)
 ap.add_argument("--jobs", type=int, default=3)
 ap.add_argument("--work", default=None)
+ap.add_argument("--seeds", default="1")
 args = ap.parse_args()
 
 prm = os.path.join(root, "prm", "dem-plane-shear-gravity.prm")
@@ -37,8 +44,9 @@ work = args.work or tempfile.mkdtemp(prefix="granulo-segregation-")
 d_S = 0.002
 
 
-def run(R):
-    out = os.path.join(work, "R%g" % R)
+def run(R, seed=1):
+    tag = "R%g" % R + ("" if seed == 1 else "-s%d" % seed)
+    out = os.path.join(work, tag)
     if not os.path.exists(os.path.join(out, "profile.csv")):
         subprocess.run([os.path.join(args.build, "bin", "granulo"), "dem", prm,
                         "--set", "Particles/Small diameter=%g" % d_S,
@@ -48,6 +56,7 @@ def run(R):
                         "--set", "Integration/Preparation strain=%g" % args.prep_strain,
                         "--set", "Integration/Number of steps=%d" % args.steps,
                         "--set", "Integration/Threads=1",
+                        "--set", "Particles/Random seed=%d" % seed,
                         "--set", "Output/Averaging start=0",
                         "--set", "Output/Window=fixed",
                         "--set", "Output/Number of bins=10",
@@ -57,7 +66,7 @@ def run(R):
                        check=True, stdout=subprocess.DEVNULL)
     os.makedirs(os.path.join(here, "data"), exist_ok=True)
     with open(os.path.join(out, "profile.csv")) as src, \
-         open(os.path.join(here, "data", "profile_R%g.csv" % R), "w") as dst:
+         open(os.path.join(here, "data", "profile_%s.csv" % tag), "w") as dst:
         dst.write(src.read())
     rows = list(csv.DictReader(open(os.path.join(out, "profile.csv"))))[2:-2]
     s = json.load(open(os.path.join(out, "summary.json")))
@@ -75,15 +84,35 @@ def run(R):
     x = [gk * d_S * (R - 1) for gk in g]
     sxx = sum(xk * xk / ek / ek for xk, ek in zip(x, we))
     A = sum(xk * wk / ek / ek for xk, wk, ek in zip(x, w, we)) / sxx
-    return dict(R=R, gamma_dot=g_mean, w_large=w_mean, w_large_err=w_err,
+    return dict(R=R, seed=seed, gamma_dot=g_mean, w_large=w_mean, w_large_err=w_err,
                 w_small=sum(ws) / n, scale=scale, ratio=w_mean / scale, ratio_err=w_err / scale,
                 A=A, A_err=1 / math.sqrt(sxx),
                 strain=s["final_strain"], steps=s["n_steps"], wall_time_s=s["wall_time_s"])
 
 
 ratios = [float(x) for x in args.ratios.split(",")]
+seeds = [int(x) for x in args.seeds.split(",")]
 with ThreadPoolExecutor(args.jobs) as pool:
-    results = list(pool.map(run, ratios))
+    everything = list(pool.map(lambda rs: run(*rs), [(R, k) for k in seeds for R in ratios]))
+results = [r for r in everything if r["seed"] == seeds[0]]
+if len(seeds) > 1:
+    with open(os.path.join(here, "results_seeds.csv"), "w") as f:
+        f.write("R,seed,gamma_dot,ratio,ratio_err,A,A_err,steps,wall_time_s\n")
+        for R in ratios:
+            rows = [r for r in everything if r["R"] == R]
+            for r in rows:
+                f.write("%.6g,%d,%.6g,%.6g,%.6g,%.6g,%.6g,%d,%.6g\n" % (
+                    R, r["seed"], r["gamma_dot"], r["ratio"], r["ratio_err"], r["A"], r["A_err"],
+                    r["steps"], r["wall_time_s"]))
+            n = len(rows)
+            mean = {k: sum(r[k] for r in rows) / n for k in ("gamma_dot", "ratio", "A")}
+            sem = {k: math.sqrt(sum((r[k] - mean[k]) ** 2 for r in rows) / (n - 1) / n)
+                   for k in ("gamma_dot", "ratio", "A")}
+            f.write("%.6g,mean of %d,%.6g,%.6g,%.6g,%.6g,%.6g,,\n" % (
+                R, n, mean["gamma_dot"], mean["ratio"], sem["ratio"], mean["A"], sem["A"]))
+            print("d_L/d_S = %.2f over seeds %s: A = %.3f +- %.3f (standard error across seeds), "
+                  "ratio of the means %.3f +- %.3f" % (R, args.seeds, mean["A"], sem["A"],
+                                                       mean["ratio"], sem["ratio"]))
 keys = ["R", "gamma_dot", "w_large", "w_large_err", "w_small", "scale", "ratio", "ratio_err",
         "A", "A_err", "strain", "steps", "wall_time_s"]
 with open(os.path.join(here, "results.csv"), "w") as f:
