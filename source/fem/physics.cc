@@ -11,6 +11,7 @@
 #include <deal.II/lac/trilinos_vector.h>
 #include <deal.II/lac/vector.h>
 
+#include <granulo/fem/fluidity_floor.h>
 #include <granulo/fem/physics.h>
 
 #include <algorithm>
@@ -239,13 +240,24 @@ namespace granulo::fem
               {
                 const double a = s * grad_omega[q].norm() * inv_g;
                 mu        = std::sqrt(a * a + mu_smoothing * mu_smoothing);
-                dmu_dgrad = (s2 * inv_g * inv_g / mu) * grad_omega[q];
+                // s^2 / g^2 overflows below g ~ 1e-154 (an iterate under
+                // the fluidity floor): (s / g)^2 / mu as (s / g) (s / g / mu)
+                dmu_dgrad = (h_values[q] > -300. ?
+                               s2 * inv_g * inv_g / mu :
+                               (s * inv_g) * (s * inv_g / mu)) *
+                            grad_omega[q];
                 dmu_dh    = -a * a / mu;
               }
             if (rh.law == Rheology::Law::jop && mu > mu_cap)
               hit_jop_cap = true;
 
-            const auto   G     = rh.local_fluidity(mu, P);
+            // 1D: g_loc plus the fluidity floor (fluidity_floor.h), a
+            // constant, so G.derivative is that of g_loc. Not (yet) in 2D,
+            // whose results and iteration counts it would change where a
+            // rigid zone's g falls below 1e-30 1/s (split bottom).
+            auto G = rh.local_fluidity(mu, P);
+            if constexpr (dim == 1)
+              G.value += fluidity_floor;
             const auto   K     = rh.inverse_xi_squared(mu);
             const double viscosity = P * inv_g * s2;
             // d/dmu of (g - G) K at fixed g

@@ -168,11 +168,13 @@ namespace
     /// false: the continuation from the uniform initial guess (the 2D
     /// path, and the fallback of the shooting).
     bool                     shooting = true;
+    /// Test-name suffix of a case run again on another mesh.
+    std::string              mesh = "";
   };
 
   std::ostream &operator<<(std::ostream &out, const ReferenceCase &c)
   {
-    return out << c.name << (c.shooting ? "" : "-continuation");
+    return out << c.name << c.mesh << (c.shooting ? "" : "-continuation");
   }
 
   class NonlocalCouette : public ::testing::TestWithParam<ReferenceCase>
@@ -259,10 +261,47 @@ INSTANTIATE_TEST_SUITE_P(
                   3e-5, 3e-6, 105, false},
     ReferenceCase{"wide-gap", {"Geometry/Outer radius=0.46"}, 3e-6, 1e-7, 95, false},
     ReferenceCase{"A-0.05", {"Rheology/Nonlocal amplitude=0.05"}, 2e-5, 1e-6, 185,
-                  false}),
+                  false},
+    // Issue 8 hard cases (exited 3 before the fluidity floor): R_out = 10
+    // R_in, A < 0.1, a flowing layer thinner than a grain (0.46 d, 0.17 d);
+    // the tail falls to ln g = -3135 and -7853 (reference), below the range
+    // of doubles. On the example's mesh (240 cells) the error is the
+    // discretisation's (measured 3.6e-4 / 5.9e-6 and 5.8e-3 / 3.5e-5 in
+    // v_theta / mu_w; Newton 3 and 4 from the shooting state, 77 and 99
+    // with continuation only); refined, the first is within the 1e-6 target
+    // (960 cells: 3.6e-7 / 5e-9, 2 iterations), the second reaches 7.2e-6 /
+    // 6.8e-8 (960 cells graded 100x, 4 iterations).
+    ReferenceCase{"wide-A-0.05",
+                  {"Geometry/Outer radius=0.6", "Rheology/Nonlocal amplitude=0.05",
+                   "Boundary conditions/Inner wall angular velocity=0.1"},
+                  1e-3, 2e-5, 5},
+    ReferenceCase{"wide-A-0.02",
+                  {"Geometry/Outer radius=0.6", "Rheology/Nonlocal amplitude=0.02",
+                   "Boundary conditions/Inner wall angular velocity=0.01"},
+                  2e-2, 1e-4, 6},
+    ReferenceCase{"wide-A-0.05",
+                  {"Geometry/Outer radius=0.6", "Rheology/Nonlocal amplitude=0.05",
+                   "Boundary conditions/Inner wall angular velocity=0.1",
+                   "Discretization/Number of cells=960"},
+                  1e-6, 2e-8, 4, true, "-960-cells"},
+    ReferenceCase{"wide-A-0.02",
+                  {"Geometry/Outer radius=0.6", "Rheology/Nonlocal amplitude=0.02",
+                   "Boundary conditions/Inner wall angular velocity=0.01",
+                   "Discretization/Number of cells=960",
+                   "Discretization/Mesh grading=100"},
+                  2e-5, 2e-7, 6, true, "-960-cells-graded-100"},
+    ReferenceCase{"wide-A-0.05",
+                  {"Geometry/Outer radius=0.6", "Rheology/Nonlocal amplitude=0.05",
+                   "Boundary conditions/Inner wall angular velocity=0.1"},
+                  1e-3, 2e-5, 115, false},
+    ReferenceCase{"wide-A-0.02",
+                  {"Geometry/Outer radius=0.6", "Rheology/Nonlocal amplitude=0.02",
+                   "Boundary conditions/Inner wall angular velocity=0.01"},
+                  2e-2, 1e-4, 150, false}),
   [](const auto &info) {
     std::string n =
-      info.param.name + (info.param.shooting ? "" : "-continuation");
+      info.param.name + info.param.mesh +
+      (info.param.shooting ? "" : "-continuation");
     for (auto &ch : n)
       if (!std::isalnum(static_cast<unsigned char>(ch)))
         ch = '_';

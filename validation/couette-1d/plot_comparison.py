@@ -104,10 +104,13 @@ def main(argv=None):
     mask = (np.abs(vref) / vw >= a.floor) & (vref != 0)
     rel_v = np.full_like(r, np.nan)
     rel_v[vref != 0] = np.abs(fe["v_theta"][vref != 0] - vref[vref != 0]) / np.abs(vref[vref != 0])
-    rel_g = np.abs(fe["g"] - ref["g"]) / ref["g"]
+    # (a tail below the range of doubles has g_ref = 0: no relative error)
+    gref = ref["g"]
+    rel_g = np.full_like(r, np.nan)
+    rel_g[gref > 0] = np.abs(fe["g"][gref > 0] - gref[gref > 0]) / gref[gref > 0]
     max_v = float(np.nanmax(rel_v[mask])) if mask.any() else 0.0
     imax = int(np.nanargmax(np.where(mask, rel_v, -1)))
-    max_g = float(np.max(rel_g[mask])) if mask.any() else 0.0
+    max_g = float(np.nanmax(rel_g[mask])) if mask.any() else 0.0
 
     fe_muw = None
     sj = os.path.join(a.fe_dir, "summary.json")
@@ -152,6 +155,9 @@ def main(argv=None):
     if Rc < p.R_out:
         for axx in ax:
             axx.axvline((Rc - p.R_in) / p.d, color="0.7", ls="--", lw=0.8)
+    # a tail that underflows (wide cells, small A) would give the log axis
+    # thousands of decades: the axis stops at 1e-300
+    ax[0].set_ylim(max(ax[0].get_ylim()[0], 1e-300), None)
     ax[0].set_ylabel(r"$|v_\theta| / v_{wall}$")
     ax[0].set_title(f"{os.path.basename(a.reference)}: $\\mu_w$ = {float(meta['mu_w']):.10g}, "
                     f"max rel. err. = {max_v:.2e}", fontsize=10)
@@ -160,7 +166,7 @@ def main(argv=None):
                    label=r"$|v_{FE}-v_{ref}|/|v_{ref}|$")
     ax[1].semilogy(x[~mask], np.maximum(np.nan_to_num(rel_v[~mask], nan=1e-17), 1e-17), ".",
                    ms=3, color="0.75", label="(below floor, not counted)")
-    ax[1].semilogy(x, np.maximum(rel_g, 1e-17), "-", lw=0.8, color="C2",
+    ax[1].semilogy(x, np.maximum(np.nan_to_num(rel_g, nan=1e-17), 1e-17), "-", lw=0.8, color="C2",
                    label=r"$|g_{FE}-g_{ref}|/g_{ref}$")
     ax[1].axhline(a.tol, color="r", ls=":", lw=1, label=f"tol {a.tol:g}")
     ax[1].set_xlabel(r"$(r - R_{in}) / d$  (dashed: $R_c$)")

@@ -117,6 +117,10 @@ CASES = {
     "A-0.05": dataclasses.replace(BASE, A=0.05),
     "A-5": dataclasses.replace(BASE, A=5.0),
     "outer-rotating": dataclasses.replace(BASE, Omega_in=0.0, Omega_out=1.0),
+    # issue 8 hard cases: R_out = 10 R_in, A < 0.1, a flowing layer thinner
+    # than a grain; the tail falls below the range of doubles
+    "wide-A-0.05": dataclasses.replace(BASE, R_out=0.6, A=0.05, Omega_in=0.1),
+    "wide-A-0.02": dataclasses.replace(BASE, R_out=0.6, A=0.02, Omega_in=0.01),
 }
 
 
@@ -535,7 +539,8 @@ def run_case(name, p: Params, out=None, check=True, bvp=True, quiet=False):
     info["local_law_mu_w_for_context"] = local_mu_w(p)
     info["torque_per_height"] = 2 * math.pi * p.R_in ** 2 * sol.mu_w_signed() * p.P
     info["g_R_in"] = sol.g_in
-    info["g_R_out"] = math.exp(sol.L_out)
+    info["g_R_out"] = math.exp(sol.L_out)  # 0 where the tail underflows
+    info["ln_g_R_out"] = sol.L_out
     info["omega_consistency"] = abs(sol.u_total - sol.J_total) / sol.J_total
     # decay of |omega - Omega_moving| relative to |Omega_in - Omega_out|:
     # the moving wall is the one with the larger |v|; the shear band is at R_in
@@ -546,7 +551,9 @@ def run_case(name, p: Params, out=None, check=True, bvp=True, quiet=False):
     info["rel_slip_at_R_out_minus_d"] = u_d / dOm
     info["v_theta_over_v_wall_at_R_out_minus_d"] = ev_d["v_theta"][0] / vw
     info["v_theta_over_v_wall_at_R_out"] = ev["v_theta"][-1] / vw
-    info["decades_of_decay"] = -math.log10(u_d / dOm)
+    # inf where the slip underflows (wide cells at small A: ln g(R_out) is
+    # then the figure of the decay)
+    info["decades_of_decay"] = -math.log10(u_d / dOm) if u_d > 0 else math.inf
     # first radius where |v|/v_wall < 1e-10
     frac = np.abs(ev["v_theta"]) / vw
     below = np.nonzero(frac < 1e-10)[0]
@@ -556,7 +563,8 @@ def run_case(name, p: Params, out=None, check=True, bvp=True, quiet=False):
         + (f", mu_2 - mu_w = {m.delta:.6e}" if p.law == "jop" else "") + ")")
     say(f"  R_c = {m.R_c:.12g}  (R_c - R_in = {m.Rc_minus_Rin:.6e} m = "
         f"{m.Rc_minus_Rin / p.d:.4g} d)")
-    say(f"  g(R_in) = {sol.g_in:.6e} 1/s, g(R_out) = {info['g_R_out']:.6e} 1/s")
+    say(f"  g(R_in) = {sol.g_in:.6e} 1/s, g(R_out) = {info['g_R_out']:.6e} 1/s "
+        f"(ln g(R_out) = {sol.L_out:.6g})")
     say(f"  |omega-Omega_out|/|dOmega| at R_out - d: {u_d / dOm:.6e} "
         f"({info['decades_of_decay']:.2f} decades); v/v_wall there "
         f"{info['v_theta_over_v_wall_at_R_out_minus_d']:.6e}")

@@ -9,6 +9,7 @@
 #include <deal.II/fe/mapping_q1.h>
 
 #include <granulo/fem/fluidity_predictor.h>
+#include <granulo/fem/fluidity_floor.h>
 #include <granulo/fem/stress_level_shooting.h>
 
 #include <algorithm>
@@ -233,7 +234,7 @@ namespace granulo::fem
     // away from the wall of largest stress (mu = mu_w P_w s_w^2 / (P s^2)),
     // so that the relative corrections only have to refine a creeping tail
     // that can span hundreds of e-foldings (gap of 200 d: ln g from 3 to
-    // -233).
+    // -233; 1D: down to the fluidity floor, ln g = -69).
     std::vector<std::pair<double, types::global_dof_index>> nodes;
     {
       std::map<types::global_dof_index, Point<dim>> points;
@@ -274,8 +275,12 @@ namespace granulo::fem
       for (std::size_t n = source; n-- > 0;)
         decay[n] = decay[n + 1] + 0.5 * (rate(n) + rate(n + 1)) *
                                     (nodes[n + 1].first - nodes[n].first);
+      // not below the fluidity floor, where the tail of the solution stops
+      // (a deeper WKB tail underflows: g = 0 makes the fluidity solve
+      // singular, and the shooting then fell back to the continuation)
+      const double h_floor = std::log(fluidity_floor);
       for (std::size_t n = 0; n < nodes.size(); ++n)
-        solution[nodes[n].second] = h_source - decay[n];
+        solution[nodes[n].second] = std::max(h_source - decay[n], h_floor);
     };
 
     Vector<double> frozen = shape;
