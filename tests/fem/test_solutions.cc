@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <fstream>
 #include <map>
 #include <sstream>
@@ -70,8 +71,10 @@ namespace
         std::istringstream s(line);
         std::string        field;
         std::vector<double> values;
+        // strtod, not stod: a tail below the normal doubles (wide-A
+        // cases: v_theta ~ 1e-310) is a denormal or 0, which stod refuses
         while (std::getline(s, field, ','))
-          values.push_back(std::stod(field));
+          values.push_back(std::strtod(field.c_str(), nullptr));
         ref.r.push_back(values[0]);
         ref.v_theta.push_back(values[2]);
       }
