@@ -3,6 +3,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <fstream>
 #include <iomanip>
 
@@ -25,6 +26,16 @@ namespace granulo::fem::output_files
             << v.gamma_dot << ',' << v.phi << '\n';
       }
     core::close_checked(out, file);
+  }
+
+  double bottom_profile_height(const ProblemParameters &p)
+  {
+    return std::min(p.material.grain_diameter, 0.5 * p.geometry.height);
+  }
+
+  double mid_height_profile_height(const ProblemParameters &p)
+  {
+    return 0.5 * p.geometry.height;
   }
 
   namespace

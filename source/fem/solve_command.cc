@@ -125,13 +125,12 @@ namespace granulo::fem
         {
           // radial profiles one grain above the bottom and at mid-height, at
           // the radii of the top profile
-          const auto  &g = p.geometry;
-          const double z_bottom =
-            std::min(p.material.grain_diameter, 0.5 * g.height);
+          const auto &g = p.geometry;
           for (const auto &[name, z] :
                std::vector<std::pair<std::string, double>>{
-                 {"profile_bottom.csv", z_bottom},
-                 {"profile_mid_height.csv", 0.5 * g.height}})
+                 {"profile_bottom.csv", output_files::bottom_profile_height(p)},
+                 {"profile_mid_height.csv",
+                  output_files::mid_height_profile_height(p)}})
             {
               std::vector<PointValues> values;
               for (const auto &v : top)

@@ -31,6 +31,21 @@ namespace granulo::fit
                         "Optional measured profile (r or y, v_theta or v_x, optional "
                         "*_err) drawn with both models and scored against each (rms of "
                         "ln(v_model/v_data)); relative to this file's folder.");
+      // how the data file is read: the entries of the same names in
+      // subsection Fit of granulo fit
+      prm.declare_entry("Missing values", "skip at ends", Selection("skip at ends|skip|refuse"),
+                        "Data file: rows whose position, speed or speed error is not a "
+                        "finite number (nan: granulo dem's bins without grains). skip at "
+                        "ends: the leading and trailing such rows are left out, one between "
+                        "rows with values is refused; skip: every such row is left out; "
+                        "refuse: any such row is refused.");
+      prm.declare_entry("Velocity floor", "1e-8", Double(0., 1.),
+                        "Data file: points with |v| below this fraction of the largest |v| "
+                        "are drawn but not scored.");
+      prm.declare_entry("Minimum displacement", "1", Double(0.),
+                        "Data file: bins whose grains moved less than this many grain "
+                        "diameters (column `displacement`, as granulo dem writes it) are "
+                        "drawn but not scored.");
       prm.declare_entry("Band fit floor", "1e-3", Double(0., 1.),
                         "lambda of each model: v = v_wall exp(-distance/lambda) fitted in "
                         "ln v to the points with v/v_wall above this fraction.");
@@ -77,6 +92,15 @@ namespace granulo::fit
       const std::string data_entry = prm.get("Data file");
       const double      band_floor = prm.get_double("Band fit floor");
       const double      plot_floor = prm.get_double("Plot floor");
+      FitParameters     data_reading; // how the data file is read
+      data_reading.prm_file             = prm_file;
+      data_reading.section              = "Compare";
+      const std::string missing         = prm.get("Missing values");
+      data_reading.missing_values       = missing == "skip"   ? FitParameters::MissingValues::skip :
+                                          missing == "refuse" ? FitParameters::MissingValues::refuse :
+                                                                FitParameters::MissingValues::skip_at_ends;
+      data_reading.velocity_floor       = prm.get_double("Velocity floor");
+      data_reading.minimum_displacement = prm.get_double("Minimum displacement");
       prm.leave_subsection();
       if (scene.dimension != 1)
         throw core::InputError(prm_file + ": Dimension: granulo compare runs the 1D "
@@ -105,8 +129,7 @@ namespace granulo::fit
       bool         have_data = !data_entry.empty();
       if (have_data)
         {
-          FitParameters f;
-          f.prm_file = prm_file;
+          FitParameters f = data_reading;
           namespace fs = std::filesystem;
           const fs::path p(data_entry);
           f.data_file = p.is_absolute() ? p.string() :

@@ -22,7 +22,8 @@ namespace granulo::fit
     prm.declare_entry("Type", "profile",
                       P::Selection("profile|local rheology|dem fields|shear band"),
                       "profile: A (and Cooperativity exponent, mu_s, ... when listed) "
-                      "with the 1D solver as forward model; local rheology: mu(I) and "
+                      "with the steady solver of the scene (1D, or 2D along Fit/Profile) "
+                      "as forward model; local rheology: mu(I) and "
                       "phi(I) from a CSV of I, mu, phi or from Lees-Edwards output "
                       "folders; dem fields: xi from coarse-grained g, mu, P and a power "
                       "law in |mu - mu_s|/mu_s; shear band: lambda of "
@@ -59,6 +60,14 @@ namespace granulo::fit
                       "trailing such rows are left out (and counted), one between rows "
                       "with values is refused as malformed; skip: every such row is "
                       "left out; refuse: any such row is refused.");
+    prm.declare_entry("Profile", "surface", P::Selection("surface|bottom|mid-height"),
+                      "profile, Dimension = 2: the line of the 2D solution that the "
+                      "data (r, v_theta) are compared with, the lines of granulo solve's "
+                      "profile files: surface: the top boundary z = H (free surface or "
+                      "top plate; profile.csv); bottom: z = min(d, H/2), one grain above "
+                      "the bottom (profile_bottom.csv); mid-height: z = H/2 "
+                      "(profile_mid_height.csv). Dimension = 1 has one profile: keep the "
+                      "default.");
     prm.declare_entry("Maximum forward solves", "100", P::Integer(1),
                       "Budget of model evaluations (forward solves for a profile fit); "
                       "a fit that needs more is reported as not converged.");
@@ -75,9 +84,10 @@ namespace granulo::fit
     prm.declare_entry("Warm start", "true", P::Bool(),
                       "profile: one solver (mesh, dofs, sparsity) serves every forward "
                       "solve; true: a solve within a relative step of 1e-3 of the best "
-                      "parameters so far (a Jacobian column) starts with Newton from "
-                      "the solution there, and from the solver's own start (stress-level "
-                      "shooting in 1D) if that fails; false: always from the solver's own start.");
+                      "parameters so far (a Jacobian column; in 2D every solve) starts "
+                      "with Newton from the solution there, and from the solver's own "
+                      "start (stress-level shooting in 1D) if that fails; false: always "
+                      "from the solver's own start.");
     prm.declare_entry("Plot", "true", P::Bool(),
                       "Draw fit.png with /usr/bin/python3 and matplotlib (false: skip, "
                       "e.g. in benchmarks; fit.json says so).");
@@ -122,6 +132,10 @@ namespace granulo::fit
     missing_values          = mv == "skip"   ? MissingValues::skip :
                               mv == "refuse" ? MissingValues::refuse :
                                                MissingValues::skip_at_ends;
+    const std::string pl    = prm.get("Profile");
+    profile_line            = pl == "bottom"     ? ProfileLine::bottom :
+                              pl == "mid-height" ? ProfileLine::mid_height :
+                                                   ProfileLine::surface;
     max_forward_solves      = prm.get_integer("Maximum forward solves");
     signal_to_noise         = prm.get_double("Signal to noise");
     relative_fluidity_error = prm.get_double("Relative fluidity error");

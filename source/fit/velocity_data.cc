@@ -23,7 +23,8 @@ namespace granulo::fit
     // Rows without a position, a speed or (with an error column) its error:
     // granulo dem writes nan for bins without grains and for the bins inside
     // a rough wall's sphere layer, at the ends of its profile.csv. They are
-    // left out (and counted) where Fit/Missing values allows it.
+    // left out (and counted) where Fit/Missing values (Compare/... in granulo
+    // compare) allows it.
     const auto &x_raw = table.raw_column(d.position_name);
     const auto &v_raw = table.raw_column(d.velocity_name);
     const std::vector<double> *e_raw = table.has(err_n) ? &table.raw_column(err_n) : nullptr;
@@ -59,9 +60,9 @@ namespace granulo::fit
         std::ostringstream s;
         s << table.where(i) << ": column '" << column << "' is not finite (" << value << ")"
           << (fit.missing_values == FitParameters::MissingValues::refuse ?
-                " (Fit/Missing values = refuse)" :
-                " between rows with values (a hole in the profile; Fit/Missing values = skip "
-                "leaves such rows out)");
+                " (" + fit.section + "/Missing values = refuse)" :
+                " between rows with values (a hole in the profile; " + fit.section +
+                  "/Missing values = skip leaves such rows out)");
         throw core::InputError(s.str());
       }
     if (rows.empty())
@@ -156,7 +157,8 @@ namespace granulo::fit
             std::ostringstream s;
             s << d.where[i] << ": " << d.velocity_name << " = " << d.v[i]
               << " has the opposite sign of the wall-driven flow (the model's profile "
-                 "has one sign; raise Fit/Velocity floor to leave such points out)";
+                 "has one sign; raise "
+              << fit.section << "/Velocity floor to leave such points out)";
             throw core::InputError(s.str());
           }
       }
@@ -168,7 +170,8 @@ namespace granulo::fit
           << " left out";
         if (!disp.empty())
           s << ", " << d.n_small_displacement << " that moved less than "
-            << fit.minimum_displacement << " d not fitted (Fit/Minimum displacement)";
+            << fit.minimum_displacement << " d not " << (fit.section == "Fit" ? "fitted" : "scored")
+            << " (" << fit.section << "/Minimum displacement)";
         std::cout << s.str() << std::endl;
       }
     return d;

@@ -24,6 +24,9 @@ add_test(NAME cli.fit_bad_input
 add_test(NAME cli.example_fit_couette_xi
          COMMAND $<TARGET_FILE:granulo> fit ${PROJECT_SOURCE_DIR}/prm/fit-couette-xi.prm
                  --set Output/Directory=${CMAKE_CURRENT_BINARY_DIR}/fit-couette-xi)
+add_test(NAME cli.example_fit_split_bottom_xi
+         COMMAND $<TARGET_FILE:granulo> fit ${PROJECT_SOURCE_DIR}/prm/fit-split-bottom-xi.prm
+                 --set Output/Directory=${CMAKE_CURRENT_BINARY_DIR}/fit-split-bottom-xi)
 add_test(NAME cli.example_fit_mu_of_I
          COMMAND $<TARGET_FILE:granulo> fit ${PROJECT_SOURCE_DIR}/prm/fit-mu-of-I.prm
                  --set Output/Directory=${CMAKE_CURRENT_BINARY_DIR}/fit-mu-of-I)

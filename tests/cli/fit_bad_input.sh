@@ -55,9 +55,38 @@ expect_error "local rheology: too few points" "mu.csv (mu(I)): 2 data points are
 expect_error "local rheology: phi without phi column" "needs phi, and" \
   fit fit.prm --set "Fit/Type=local rheology" --set "Fit/Data file=data/mu.csv" \
   --set "Fit/Parameters=mu_s, Maximum packing fraction" --set Output/Directory=out
-expect_error "compare: bad data file" "nan.csv:9: column 'v_theta' is not finite" \
+fit "$good" "fit.prm: Fit/Profile: a 1D scene has one profile" "Fit/Profile of a 2D line in 1D" \
+  --set "Fit/Profile=bottom"
+# compare reads its data file by its own entries, and its messages name them
+expect_error "compare: hole in the data" \
+  "nan.csv:9: column 'v_theta' is not finite (nan) between rows with values (a hole in the profile; Compare/Missing values = skip leaves such rows out)" \
   compare "$src/prm/compare-couette.prm" --set "Compare/Data file=$work/data/nan.csv" \
   --set Output/Directory=out
+expect_error "compare: Missing values = refuse" \
+  "nan-first.csv:2: column 'v_theta' is not finite (nan) (Compare/Missing values = refuse)" \
+  compare "$src/prm/compare-couette.prm" --set "Compare/Data file=$work/data/nan-first.csv" \
+  --set "Compare/Missing values=refuse" --set Output/Directory=out
+expect_error "compare: velocity sign change" "sign.csv:20: .*raise Compare/Velocity floor" \
+  compare "$src/prm/compare-couette.prm" --set "Compare/Data file=$work/data/sign.csv" \
+  --set Output/Directory=out
+# ... and Compare/Missing values = skip leaves the hole out and scores the
+# rest: one point fewer than the file without the hole
+rm -rf out good-cmp
+if "$granulo" compare "$src/prm/compare-couette.prm" --set "Compare/Data file=$work/data/nan.csv" \
+     --set "Compare/Missing values=skip" --set Output/Directory=out > stdout.txt 2> stderr.txt &&
+   "$granulo" compare "$src/prm/compare-couette.prm" --set "Compare/Data file=$good" \
+     --set Output/Directory=good-cmp > /dev/null 2>> stderr.txt &&
+   /usr/bin/python3 -c "
+import json, sys
+points = lambda d: json.load(open(d + '/compare.json'))['data']['points']
+sys.exit(not (points('out') == points('good-cmp') - 1 > 100))"; then
+  echo "ok   compare: Missing values = skip scores the rows around the hole"
+  passed=$((passed + 1))
+else
+  echo "FAIL compare: Missing values = skip: $(cat stderr.txt)"
+  failures=$((failures + 1))
+fi
+rm -rf out good-cmp
 
 echo "$passed passed, $failures failed"
 [ $failures -eq 0 ]

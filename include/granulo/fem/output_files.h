@@ -16,6 +16,13 @@ namespace granulo::fem::output_files
                          const std::vector<PointValues> &profile,
                          bool                            axisymmetric);
 
+  /// 2D: heights z of the radial profiles besides the top surface's
+  /// (profile.csv): profile_bottom.csv one grain above the bottom (at most
+  /// H/2), profile_mid_height.csv at H/2. Profile fits (Fit/Profile) use
+  /// the same lines.
+  double bottom_profile_height(const ProblemParameters &p);
+  double mid_height_profile_height(const ProblemParameters &p);
+
   /// The contents of summary.json (README, Outputs).
   template <int dim>
   nlohmann::json summary(const SteadySolver<dim> &solver,

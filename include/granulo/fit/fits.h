@@ -40,6 +40,14 @@ namespace granulo::fit
       skip,         ///< every such row left out
       refuse        ///< any such row refused
     };
+    /// profile, Dimension = 2: the radial line of the 2D solution that the
+    /// data are compared with (the lines of granulo solve's profile files).
+    enum class ProfileLine
+    {
+      surface,   ///< z = H: the top boundary (profile.csv)
+      bottom,    ///< z = min(d, H/2) (profile_bottom.csv)
+      mid_height ///< z = H/2 (profile_mid_height.csv)
+    };
     Type                     type = Type::profile;
     std::string              data_file; ///< resolved against the prm folder
     std::vector<std::string> parameters; ///< empty: the type's default
@@ -47,6 +55,7 @@ namespace granulo::fit
     double                   velocity_floor       = 1e-8;
     double                   minimum_displacement = 1.;
     MissingValues            missing_values       = MissingValues::skip_at_ends;
+    ProfileLine              profile_line         = ProfileLine::surface;
     unsigned int             max_forward_solves   = 100;
     double                   signal_to_noise      = 2.;
     double                   relative_fluidity_error = 1e-3;
@@ -57,6 +66,9 @@ namespace granulo::fit
     /// from the solver's own start).
     bool                     warm_start           = true;
     std::string              prm_file;
+    /// The subsection of the entries that messages name: Fit, or Compare
+    /// when granulo compare reads its data file.
+    std::string              section = "Fit";
 
     /// For deal.II's or granulo's own parameter reader
     /// (source/fit/fit_parameters.templates.h).
