@@ -1,7 +1,8 @@
 // The profile fit with the 2D solver as its forward model: a synthetic
 // profile of a coarse split-bottom cell, made by the solver at a known A
 // along one radial line (the test evaluates the solution at (r, z) itself),
-// is fitted from the start A = 0.48 and gives A back within its interval.
+// is fitted from the start A = 0.48 and gives A back within its interval;
+// taken as the profile of another line, it does not fit.
 
 #include <deal.II/base/parameter_handler.h>
 
@@ -101,6 +102,14 @@ TEST(ProfileFit2D, SplitBottomMidHeightRoundTrip)
   // the model column is the solution on that line
   for (const auto &p : out.points)
     EXPECT_GT(p.model, 0.) << p.x;
+
+  // the line matters: the same data taken as the surface profile do not
+  // fit (measured: A = 0.62, reduced chi^2 34)
+  f.profile_line           = fit::FitParameters::ProfileLine::surface;
+  const auto as_surface    = fit::fit_profile(scene, f);
+  EXPECT_GT(as_surface.fits[0].reduced_chi2, 5.);
+  EXPECT_LT(as_surface.fits[0].parameters[0].ci95_high, A_true);
+  EXPECT_EQ(as_surface.extra["profile"]["line"].get<std::string>(), "surface");
 }
 
 // Fit/Profile names a line of a 2D solution: a 1D scene refuses the others.
