@@ -79,19 +79,22 @@ def read_profile(path):
 
 
 def solve(granulo, H_mm, extra, name):
+    """The case's output folder, summary.json and the load average when its
+    solve started (None if a finished run in output/ is reused)."""
     out = os.path.join(here, "output", name)
     if os.path.exists(os.path.join(out, "summary.json")) and "--rerun" not in sys.argv:
         print("reusing " + out, flush=True)  # a finished run of this case
         with open(os.path.join(out, "summary.json")) as f:
-            return out, json.load(f)
+            return out, json.load(f), None
     cmd = ["nice", "-n", "10", granulo, "solve", prm,
            "--set", "Geometry/Height=%g" % (H_mm * 1e-3),
            "--set", "Output/Directory=" + out] + extra
     print(" ".join(cmd), flush=True)
+    load = " ".join(open("/proc/loadavg").read().split()[:3])
     subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
     with open(os.path.join(out, "summary.json")) as f:
         summary = json.load(f)
-    return out, summary
+    return out, summary, load
 
 
 def mesh_change(coarse, fine):
@@ -105,29 +108,29 @@ def mesh_change(coarse, fine):
 
 def run_cases(granulo):
     os.makedirs(os.path.join(here, "data"), exist_ok=True)
-    load = open("/proc/loadavg").read().split()[:3]
     path = os.path.join(here, "data", "runs.csv")
     runs = []
     if os.path.exists(path):
         with open(path) as f:
-            runs = [r for r in csv.DictReader(f) if int(r["H_mm"]) not in heights_mm]
+            runs = list(csv.DictReader(f))
     for H in heights_mm:
-        row = {"H_mm": H}
+        old = [r for r in runs if int(r["H_mm"]) == H]
+        row = dict(old[0]) if old else {"H_mm": H}
         cases = [("", [])] + ([("_refined", REFINED)] if H in refine_heights else [])
         for tag, extra in cases:
-            out, s = solve(granulo, H, extra, "H%d%s" % (H, tag))
+            out, s, load = solve(granulo, H, extra, "H%d%s" % (H, tag))
             shutil.copy(os.path.join(out, "profile.csv"),
                         os.path.join(here, "data", "profile_H%d%s.csv" % (H, tag)))
-            its = s["newton_iterations"]
             row["n_dofs" + tag] = s["n_dofs"]
-            row["newton_iterations" + tag] = its
+            row["newton_iterations" + tag] = s["newton_iterations"]
             row["wall_time_s" + tag] = round(s["wall_time_s"], 2)
+            if load:  # a run made now; a reused run keeps the load it was measured at
+                row["load_average" + tag] = load
         if H in refine_heights:
             row["max_change_over_Omega"] = "%.3g" % mesh_change(
                 read_profile(os.path.join(here, "data", "profile_H%d.csv" % H)),
                 read_profile(os.path.join(here, "data", "profile_H%d_refined.csv" % H)))
-        row["load_average"] = " ".join(load)
-        runs.append(row)
+        runs = [r for r in runs if int(r["H_mm"]) != H] + [row]
         print(row, flush=True)
         runs.sort(key=lambda r: int(r["H_mm"]))
         keys = []

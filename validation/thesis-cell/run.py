@@ -23,6 +23,7 @@ r_0)/lambda) (least squares in ln v) on the range where it is exponential
 
     validation/thesis-cell/run.py build/bin/granulo    # 12 solves + fits + plot
     validation/thesis-cell/run.py --plot-only          # fits and plot from data/
+    validation/thesis-cell/run.py build/bin/granulo --mesh-check   # non-local on 60 x 40 (6 solves), mesh_check.csv
 """
 import csv
 import json
@@ -69,39 +70,116 @@ def read(path):
     return np.array([float(x["r"]) for x in rows]), np.array([float(x["v_theta"]) for x in rows])
 
 
+def solve_case(granulo, n, P, model, extra):
+    """One solve (reused if output/n has a summary.json): its runs.csv row
+    (None if reused) and the output folder."""
+    out = os.path.join(here, "output", n)
+    cmd = ["nice", "-n", "10", granulo, "solve", prm,
+           "--set", "Loading/Confining pressure=%g" % (P * 1e3),
+           "--set", "Rheology/Model=" + model,
+           "--set", "Material/Grain diameter=%g" % d,
+           "--set", "Output/Directory=" + out] + extra
+    if os.path.exists(os.path.join(out, "summary.json")) and "--rerun" not in sys.argv:
+        print("reusing " + out, flush=True)  # a finished run of this case
+        return None, out
+    print(" ".join(cmd), flush=True)
+    load = " ".join(open("/proc/loadavg").read().split()[:3])  # when the solve starts
+    subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
+    with open(os.path.join(out, "summary.json")) as f:
+        s = json.load(f)
+    return {"case": n, "n_dofs": s["n_dofs"],
+            "newton_iterations": s["newton_iterations"],
+            "wall_time_s": round(s["wall_time_s"], 2),
+            "torque_bottom": s["torques"].get("bottom"),
+            "regularisation": json.dumps(s.get("regularisation", {})),
+            "load_average": load}, out
+
+
+def write_runs(new_rows):
+    """data/runs.csv: the rows of this invocation's solves replace those of
+    the same case; rows of reused runs are kept as they were measured."""
+    path = os.path.join(here, "data", "runs.csv")
+    rows = []
+    if os.path.exists(path):
+        with open(path) as f:
+            rows = list(csv.DictReader(f))
+    names = {r["case"] for r in new_rows}
+    rows = [r for r in rows if r["case"] not in names] + new_rows
+    keys = []
+    for r in rows:
+        keys += [k for k in r if k not in keys]
+    with open(path, "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=keys)
+        w.writeheader()
+        w.writerows(rows)
+
+
 def run_cases(granulo):
     os.makedirs(os.path.join(here, "data"), exist_ok=True)
-    runs = []
+    new_rows = []
     for P in pressures_kPa:
         for model in models:
             for drive, extra in drives.items():
                 n = name(P, model, drive)
-                out = os.path.join(here, "output", n)
-                cmd = ["nice", "-n", "10", granulo, "solve", prm,
-                       "--set", "Loading/Confining pressure=%g" % (P * 1e3),
-                       "--set", "Rheology/Model=" + model,
-                       "--set", "Material/Grain diameter=%g" % d,
-                       "--set", "Output/Directory=" + out] + MESH + extra
-                if os.path.exists(os.path.join(out, "summary.json")) and "--rerun" not in sys.argv:
-                    print("reusing " + out, flush=True)  # a finished run of this case
-                else:
-                    print(" ".join(cmd), flush=True)
-                    subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
+                row, out = solve_case(granulo, n, P, model, MESH + extra)
+                if row:
+                    new_rows.append(row)
+                    write_runs(new_rows)
                 for layer, f in layers.items():
                     shutil.copy(os.path.join(out, f),
                                 os.path.join(here, "data", "%s-%s.csv" % (n, layer)))
-                with open(os.path.join(out, "summary.json")) as f:
-                    s = json.load(f)
-                runs.append({"case": n, "n_dofs": s["n_dofs"],
-                             "newton_iterations": s["newton_iterations"],
-                             "wall_time_s": round(s["wall_time_s"], 2),
-                             "torque_bottom": s["torques"].get("bottom"),
-                             "regularisation": json.dumps(s.get("regularisation", {})),
-                             "load_average": " ".join(open("/proc/loadavg").read().split()[:3])})
-    with open(os.path.join(here, "data", "runs.csv"), "w", newline="") as f:
-        w = csv.DictWriter(f, fieldnames=list(runs[0].keys()))
-        w.writeheader()
-        w.writerows(runs)
+
+
+# mesh check of the non-local profiles: every cell count doubled (60 x 40;
+# the z grading of 4 kept, so the meshes are not nested: the profiles are
+# compared by linear interpolation at the bundled mesh's radii)
+FINE = ["--set", "Discretization/Number of cells=60",
+        "--set", "Discretization/Number of cells along z=40"]
+FLOOR = 1e-3  # relative changes are taken where v/v_max >= FLOOR
+
+
+def mesh_check(granulo):
+    new_rows = []
+    for P in pressures_kPa:
+        for drive, extra in drives.items():
+            n = name(P, "nonlocal", drive) + "-60x40"
+            row, out = solve_case(granulo, n, P, "nonlocal", FINE + extra)
+            if row:
+                new_rows.append(row)
+                write_runs(new_rows)
+            for layer, f in layers.items():
+                shutil.copy(os.path.join(out, f),
+                            os.path.join(here, "data", "%s-%s.csv" % (n, layer)))
+
+
+def mesh_check_table():
+    """max |v_fine - v| / (Omega R_in) and the largest relative change where
+    v >= FLOOR v_max, per profile (mesh_check.csv)."""
+    rows = []
+    for P in pressures_kPa:
+        for drive in drives:
+            for layer in layers:
+                coarse = os.path.join(here, "data", "%s-%s.csv" % (name(P, "nonlocal", drive), layer))
+                fine = os.path.join(here, "data", "%s-60x40-%s.csv" % (name(P, "nonlocal", drive), layer))
+                if not (os.path.exists(coarse) and os.path.exists(fine)):
+                    continue
+                r, v = read(coarse)
+                rf, vf = read(fine)
+                vi = np.interp(r, rf, vf)
+                keep = v >= FLOOR * v.max()
+                rel = np.abs(vi[keep] - v[keep]) / v[keep]
+                k = int(np.argmax(rel))
+                rows.append({"P_kPa": P, "drive": drive, "layer": layer,
+                             "max_change_over_Omega_R_in": "%.2g" % (np.max(np.abs(vi - v)) / (Omega * R_in)),
+                             "max_relative_change": "%.2g" % rel[k],
+                             "at_r_mm": "%.1f" % (r[keep][k] * 1e3)})
+    if rows:
+        with open(os.path.join(here, "mesh_check.csv"), "w", newline="") as f:
+            w = csv.DictWriter(f, fieldnames=list(rows[0].keys()))
+            w.writeheader()
+            w.writerows(rows)
+        for row in rows:
+            print(row)
 
 
 def eq41_fit(granulo, data, P):
@@ -229,5 +307,10 @@ if __name__ == "__main__":
         sys.exit(__doc__)
     granulo = None if sys.argv[1] == "--plot-only" else os.path.abspath(sys.argv[1])
     if granulo and "--fits-only" not in sys.argv:
-        run_cases(granulo)
-    analyse(granulo)
+        if "--mesh-check" in sys.argv:
+            mesh_check(granulo)
+        else:
+            run_cases(granulo)
+    mesh_check_table()
+    if "--mesh-check" not in sys.argv:
+        analyse(granulo)
