@@ -291,7 +291,9 @@ namespace granulo::fem
                       "Ratio of the largest to the smallest cell across the "
                       "gap (>= 1); cells grow geometrically from the inner "
                       "(annulus) or bottom (plane shear) wall, where the "
-                      "shear band lies. 1: uniform.");
+                      "shear band lies; split bottom: from the split radius "
+                      "towards both cylinders (the ratio on each side). "
+                      "1: uniform.");
     prm.declare_entry("Mesh grading along z", "1", Double(1., 1e6),
                       "2D: ratio of the largest to the smallest cell along "
                       "z (>= 1); cells grow from the bottom. 1: uniform.");

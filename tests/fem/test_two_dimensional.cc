@@ -5,12 +5,16 @@
 
 #include <deal.II/base/parameter_handler.h>
 
+#include <deal.II/grid/tria.h>
+
 #include <granulo/core/parameter_io.h>
+#include <granulo/fem/scene.h>
 #include <granulo/fem/steady_solver.h>
 
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <set>
 
 using namespace granulo::fem;
 
@@ -114,4 +118,35 @@ TEST(TwoDimensional, SplitBottomWithTwoRigidRegionsConverges)
   EXPECT_NEAR(surface.back().omega, Omega, 1e-12);
   for (std::size_t i = 1; i < surface.size(); ++i)
     EXPECT_GE(surface[i].omega, surface[i - 1].omega - 1e-12 * Omega);
+}
+
+TEST(TwoDimensional, SplitBottomMeshIsGradedAwayFromTheSplit)
+{
+  // Mesh grading q on the split-bottom cell (R_in = 65, R_s = 85,
+  // R_out = 105 mm, 40 cells: 20 on each side): a vertex line at R_s, the
+  // cells on both sides growing geometrically away from it with the ratio q
+  // between the widths at the cylinder and at the split; q = 1: 1 mm cells.
+  for (const double q : {1., 4.})
+    {
+      auto p = read_prm("prm/split-bottom.prm",
+                        {"Discretization/Number of cells=40",
+                         "Discretization/Number of cells along z=2",
+                         "Discretization/Mesh grading=" + std::to_string(q)});
+      dealii::Triangulation<2> mesh;
+      make_scene<2>(p)->make_grid(mesh);
+      std::set<double> radii;
+      for (const auto &v : mesh.get_vertices())
+        radii.insert(v[0]);
+      ASSERT_EQ(radii.size(), 41u);
+      const std::vector<double> r(radii.begin(), radii.end());
+      EXPECT_NEAR(r[20], 0.085, 1e-12);
+      const double h_split = r[21] - r[20];
+      EXPECT_NEAR(r[20] - r[19], h_split, 1e-12);       // symmetric at R_s
+      EXPECT_NEAR((r[1] - r[0]) / (r[20] - r[19]), q, 1e-9); // inner side
+      EXPECT_NEAR((r[40] - r[39]) / h_split, q, 1e-9);      // outer side
+      // widths grow by q^(1/19) per cell; 20 of them fill the 20 mm side
+      const double g = std::pow(q, 1. / 19.);
+      const double h0 = q == 1. ? 1e-3 : 0.02 * (g - 1) / (std::pow(g, 20) - 1);
+      EXPECT_NEAR(h_split, h0, 1e-12);
+    }
 }

@@ -29,6 +29,7 @@ import subprocess
 import sys
 
 import matplotlib
+import matplotlib.ticker
 import numpy as np
 from scipy.optimize import curve_fit
 from scipy.special import erf
@@ -51,6 +52,9 @@ REFINED = ["--set", "Mesh refinement/Type=adaptive",
            "--set", "Mesh refinement/Maximum number of cells=100000"]
 # heights whose refined run is made (all by default; run.py GRANULO H ...)
 refine_heights = heights_mm
+# largest omega/Omega of the fitted erf at the inner cylinder for a height to
+# enter the power-law fits (a band clear of the wall)
+WALL = 1e-2
 
 
 def prm_entry(section, entry):
@@ -171,19 +175,26 @@ def analyse():
         err = np.sqrt(np.diag(cov))
         rms = float(np.sqrt(np.mean((erf_profile(r, R_c, W) - y) ** 2)))
         profiles[H] = (r, y, R_c, W)
+        # the fitted erf at the inner cylinder: a band clear of the wall
+        # (below WALL there) is an error function; one that reaches the
+        # wall is cut by it (omega = 0 there) and left out of the power laws
+        at_wall = float(erf_profile(R_in, R_c, W))
         results.append({"H_mm": H, "R_c_mm": R_c * 1e3, "R_c_err_mm": err[0] * 1e3,
                         "W_mm": W * 1e3, "W_err_mm": err[1] * 1e3,
                         "R_s_minus_R_c_over_R_s": (R_s - R_c) / R_s,
-                        "rms_erf_misfit": rms})
+                        "rms_erf_misfit": rms, "erf_at_inner_wall": at_wall,
+                        "in_power_laws": "yes" if at_wall < WALL else "no"})
     with open(os.path.join(here, "results.csv"), "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=list(results[0].keys()))
         w.writeheader()
         for row in results:
             w.writerow({k: ("%.4g" % v if isinstance(v, float) else v) for k, v in row.items()})
 
-    H = np.array([x["H_mm"] for x in results]) * 1e-3
-    W = np.array([x["W_mm"] for x in results]) * 1e-3
-    shift = np.array([x["R_s_minus_R_c_over_R_s"] for x in results])
+    all_H = np.array([x["H_mm"] for x in results]) * 1e-3
+    all_W = np.array([x["W_mm"] for x in results]) * 1e-3
+    all_shift = np.array([x["R_s_minus_R_c_over_R_s"] for x in results])
+    used = np.array([x["in_power_laws"] == "yes" for x in results])
+    H, W, shift = all_H[used], all_W[used], all_shift[used]
     a, alpha, alpha_err = power_law(H, W)
     ok = shift > 0
     c, beta, beta_err = power_law(H[ok] / R_s, shift[ok])
@@ -191,7 +202,10 @@ def analyse():
                   "alpha_stderr": alpha_err, "published_alpha": 2. / 3.},
             "R_c": {"law": "(R_s - R_c)/R_s = c (H/R_s)^beta", "c": c, "beta": beta,
                     "beta_stderr": beta_err, "published_beta": 2.5,
-                    "published_c": 1.0, "heights_used_mm": [x["H_mm"] for x, k in zip(results, ok) if k]}}
+                    "published_c": 1.0,
+                    "heights_used_mm": [int(round(h * 1e3)) for h, k in zip(H, ok) if k]},
+            "heights_left_out_mm": [x["H_mm"] for x in results if x["in_power_laws"] == "no"],
+            "left_out_because": "the fitted erf exceeds %g at the inner cylinder: the band reaches the wall" % WALL}
     with open(os.path.join(here, "power_laws.json"), "w") as f:
         json.dump(laws, f, indent=2)
     print(json.dumps(laws, indent=2))
@@ -223,8 +237,13 @@ def analyse():
 
     # scaling
     fig, ax = plt.subplots(1, 2, figsize=(11, 4.2))
-    hh = np.linspace(H.min() * 0.9, H.max() * 1.1, 100)
+    hh = np.linspace(all_H.min() * 0.9, all_H.max() * 1.1, 100)
     ax[0].loglog(H * 1e3, W * 1e3, "o", label="granulo (erf fit)")
+    if (~used).any():
+        ax[0].loglog(all_H[~used] * 1e3, all_W[~used] * 1e3, "o", mfc="none", color="C0",
+                     label="band at the inner cylinder (not fitted)")
+        ax[1].loglog(all_H[~used] / R_s, all_shift[~used], "o", mfc="none", color="C0",
+                     label="band at the inner cylinder (not fitted)")
     ax[0].loglog(hh * 1e3, a * hh ** alpha * 1e3, "-",
                  label="fit: W ~ H^%.2f +- %.2f" % (alpha, alpha_err))
     ax[0].loglog(hh * 1e3, W[len(W) // 2] * (hh / H[len(H) // 2]) ** (2. / 3.) * 1e3, "--",
@@ -239,6 +258,11 @@ def analyse():
     ax[1].set_xlabel("H / R_s")
     ax[1].set_ylabel("(R_s - R_c) / R_s")
     ax[1].legend(fontsize=8)
+    plain = matplotlib.ticker.FuncFormatter(lambda v, _: "%g" % v)
+    for axis in (ax[0].xaxis, ax[0].yaxis, ax[1].xaxis, ax[1].yaxis):
+        axis.set_major_formatter(plain)
+    for axis in (ax[0].xaxis, ax[0].yaxis, ax[1].xaxis):  # less than a decade
+        axis.set_minor_formatter(plain)
     fig.tight_layout()
     fig.savefig(os.path.join(here, "scaling.png"), dpi=130)
 

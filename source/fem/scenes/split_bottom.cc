@@ -4,13 +4,15 @@
 // velocity, between the inner (0) and outer (1) cylinders; the top (3) is a
 // free surface or a rough plate. The speed jump at the split is a smooth
 // ramp of Junction ramp width centred on R_s (the discontinuity would make
-// the stress singular there); a vertex line of the mesh runs through R_s.
+// the stress singular there); a vertex line of the mesh runs through R_s,
+// and Mesh grading grades the cells away from it on both sides.
 
 #include <deal.II/grid/grid_generator.h>
 #include <deal.II/grid/tria.h>
 
 #include <granulo/fem/scene.h>
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -36,17 +38,21 @@ namespace granulo::fem
             const auto &g = params.geometry;
             const auto &d = params.discretization;
             triangulation.clear();
-            // Cells of equal width on both sides of the split, so that a
-            // vertex line runs through R_s.
+            // A vertex line runs through R_s; the cells on either side
+            // grow geometrically away from it by the ratio Mesh grading
+            // (largest / smallest on each side; 1: equal widths), finest
+            // at the junction of disc and ring, where the shear band is
+            // born and the speed ramps over Junction ramp width.
             const unsigned int n_inner = std::max<unsigned int>(
               1, std::lround(d.n_cells * (g.split_radius - g.inner_radius) /
                              (g.outer_radius - g.inner_radius)));
             const unsigned int n_outer =
               std::max<unsigned int>(1, d.n_cells > n_inner ? d.n_cells - n_inner : 1);
-            std::vector<double> steps =
-              graded_steps(g.inner_radius, g.split_radius, n_inner, 1.);
-            for (const double h :
-                 graded_steps(g.split_radius, g.outer_radius, n_outer, 1.))
+            std::vector<double> steps = graded_steps(
+              g.inner_radius, g.split_radius, n_inner, d.mesh_grading);
+            std::reverse(steps.begin(), steps.end());
+            for (const double h : graded_steps(g.split_radius, g.outer_radius,
+                                               n_outer, d.mesh_grading))
               steps.push_back(h);
             GridGenerator::subdivided_hyper_rectangle(
               triangulation,
