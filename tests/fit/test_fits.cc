@@ -376,11 +376,13 @@ TEST(VelocityProfile, MissingValues)
   }
 }
 
-// The profile.csv of a granulo dem annular run as it stands (the bundled run
-// of validation/dem-to-xi: 16 bins, nan in the two inside the walls' sphere
-// layers, 9 of the 14 others moved >= 1 d) gives the fit of the 9 bins
-// selected by hand (the way validation/dem-to-xi/run.py did it before), and
-// that fit's A = 0.68 (0.59 .. 0.78).
+// The profile.csv of a granulo dem annular run as it stands (the first run
+// of validation/dem-to-xi, main 53057b9, kept in tests/fit/data/: 16 bins,
+// nan in the two inside the walls' sphere layers (the DEM of the time
+// started its bins at the wall centres), 9 of the 14 others moved >= 1 d)
+// gives the fit of the 9 bins selected by hand (the way
+// validation/dem-to-xi/run.py did it before), and that fit's A = 0.68
+// (0.59 .. 0.78), with the scene of validation/dem-to-xi/fit-annular.prm.
 TEST(ProfileFit, RawDemProfile)
 {
   const std::string prm_file = "validation/dem-to-xi/fit-annular.prm";
@@ -396,7 +398,8 @@ TEST(ProfileFit, RawDemProfile)
     f.parse_parameters(prm, prm_file);
     return std::make_pair(scene, f);
   };
-  const std::string raw = "data/annular/profile.csv";
+  // relative to the parameter file's folder
+  const std::string raw = "../../tests/fit/data/dem-annular-53057b9/profile.csv";
   const auto [scene, f] = read(raw);
   EXPECT_EQ(f.missing_values, fit::FitParameters::MissingValues::skip_at_ends);
   EXPECT_EQ(f.minimum_displacement, 1.);
