@@ -114,20 +114,24 @@ def write_runs(new_rows):
         w.writerows(rows)
 
 
+def run_and_keep(granulo, n, P, model, args, new_rows):
+    """Solve one case, add its row to runs.csv, keep its profiles in data/."""
+    row, out = solve_case(granulo, n, P, model, args)
+    if row:
+        new_rows.append(row)
+        write_runs(new_rows)
+    for layer, f in layers.items():
+        shutil.copy(os.path.join(out, f),
+                    os.path.join(here, "data", "%s-%s.csv" % (n, layer)))
+
+
 def run_cases(granulo):
     os.makedirs(os.path.join(here, "data"), exist_ok=True)
     new_rows = []
     for P in pressures_kPa:
         for model in models:
             for drive, extra in drives.items():
-                n = name(P, model, drive)
-                row, out = solve_case(granulo, n, P, model, MESH + extra)
-                if row:
-                    new_rows.append(row)
-                    write_runs(new_rows)
-                for layer, f in layers.items():
-                    shutil.copy(os.path.join(out, f),
-                                os.path.join(here, "data", "%s-%s.csv" % (n, layer)))
+                run_and_keep(granulo, name(P, model, drive), P, model, MESH + extra, new_rows)
 
 
 # mesh check of the non-local profiles: every cell count doubled (60 x 40;
@@ -142,14 +146,8 @@ def mesh_check(granulo):
     new_rows = []
     for P in pressures_kPa:
         for drive, extra in drives.items():
-            n = name(P, "nonlocal", drive) + "-60x40"
-            row, out = solve_case(granulo, n, P, "nonlocal", FINE + extra)
-            if row:
-                new_rows.append(row)
-                write_runs(new_rows)
-            for layer, f in layers.items():
-                shutil.copy(os.path.join(out, f),
-                            os.path.join(here, "data", "%s-%s.csv" % (n, layer)))
+            run_and_keep(granulo, name(P, "nonlocal", drive) + "-60x40", P, "nonlocal",
+                         FINE + extra, new_rows)
 
 
 def mesh_check_table():
