@@ -224,8 +224,9 @@ INSTANTIATE_TEST_SUITE_P(
   NonlocalCouette,
   ::testing::Values(
     // Measured Newton iterations from the shooting state: 2, 2, 3, 8, 2, 3,
-    // 2, 2; with continuation only: 17, 26, 69, 63, 123 (A = 0.05: 81 to
-    // 123 with round-off differences of the linear solver).
+    // 2, 2; with continuation only: 17, 26, 69, 43, 101 (wide-gap and
+    // A = 0.05 since the 1D fluidity floor, 63 and 123 before it; A = 0.05
+    // varied from 81 to 123 with round-off differences of the linear solver).
     ReferenceCase{"default", {}, 1e-6, 1e-7, 4},
     ReferenceCase{"default-jop", {"Rheology/Local law=jop"}, 1.5e-6, 1e-7, 4},
     ReferenceCase{"creep",
