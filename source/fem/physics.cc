@@ -80,7 +80,9 @@ namespace granulo::fem
 
   template <int dim>
   Physics<dim>::Physics(const ProblemParameters &parameters)
-    : params(parameters)
+    : logarithmic_rows(
+        parameters.discretization.logarithmic_fluidity_rows(dim))
+    , params(parameters)
   {}
 
   template <int dim>
@@ -156,6 +158,11 @@ namespace granulo::fem
     std::vector<double>              h_values(n_q);
     std::vector<Tensor<1, dim>>      frozen_grad_omega(n_q);
     std::vector<double>              frozen_h(n_q);
+    std::vector<double>              shape_value(dofs_per_cell);
+    std::vector<Tensor<1, dim>>      shape_grad(dofs_per_cell);
+    std::vector<unsigned int>        component(dofs_per_cell);
+    for (unsigned int i = 0; i < dofs_per_cell; ++i)
+      component[i] = fe->system_to_component_index(i).first;
     const double mu_cap = rh.mu_2 - rh.jop_cap * (rh.mu_2 - rh.mu_s);
     hit_jop_cap         = false;
 
@@ -195,6 +202,13 @@ namespace granulo::fem
             const double      dV = fe_values.JxW(q) * s;
             const double      P  = pressure(x);
             const double      s2 = s * s;
+            // every element is primitive: a shape function's value and
+            // gradient are those of its one component
+            for (unsigned int i = 0; i < dofs_per_cell; ++i)
+              {
+                shape_value[i] = fe_values.shape_value(i, q);
+                shape_grad[i]  = fe_values.shape_grad(i, q);
+              }
 
             if (!nonlocal())
               {
@@ -206,15 +220,13 @@ namespace granulo::fem
                                   Tensor<1, dim>();
                 for (unsigned int i = 0; i < dofs_per_cell; ++i)
                   {
-                    const Tensor<1, dim> grad_w =
-                      fe_values[omega].gradient(i, q);
+                    const Tensor<1, dim> &grad_w = shape_grad[i];
                     const double flux_w = grad_omega[q] * grad_w;
                     cell_rhs(i) += eta.value * s2 * flux_w * dV;
                     if (matrix)
                       for (unsigned int j = 0; j < dofs_per_cell; ++j)
                         {
-                          const Tensor<1, dim> grad_phi =
-                            fe_values[omega].gradient(j, q);
+                          const Tensor<1, dim> &grad_phi = shape_grad[j];
                           cell_matrix(i, j) +=
                             (eta.value * s2 * (grad_phi * grad_w) +
                              eta.derivative * s2 * flux_w *
@@ -263,62 +275,83 @@ namespace granulo::fem
             // d/dmu of (g - G) K at fixed g
             const double dsource_dmu = -G.derivative * K.value +
                                        (g - G.value) * K.derivative;
+            const double f_omega =
+              forcing ? forcing->value(x, omega_component) : 0.;
+            const double f_h = forcing ? forcing->value(x, h_component) : 0.;
+
+            // The fluidity equation div grad g = (g - g_loc) / xi^2 = K (g -
+            // G) in weak form, tested with psi (linear in g):
+            //   g grad h . grad psi + (g - G) K psi = f psi,
+            // or with psi / g (Riccati in h = ln g, logarithmic_rows):
+            //   grad h . grad psi - |grad h|^2 psi + S psi = f / g psi,
+            // S = (g - G) K / g.
+            const double gh2 = logarithmic_rows ? grad_h[q] * grad_h[q] : 0.;
+            const double S   = (g - G.value) * K.value * inv_g;
+            // logarithmic rows: dS/dh at fixed mu (with the forcing's
+            // -f / g), and dS/dmu; linear rows: d((g - G) K)/dmu
+            const double dS_dh  = G.value * K.value * inv_g + f_h * inv_g;
+            const double dS_dmu =
+              logarithmic_rows ? dsource_dmu * inv_g : dsource_dmu;
 
             for (unsigned int i = 0; i < dofs_per_cell; ++i)
               {
-                const unsigned int ci = fe->system_to_component_index(i).first;
-                if (ci == omega_component)
+                if (component[i] == omega_component)
                   {
-                    const Tensor<1, dim> grad_w = fe_values[omega].gradient(i, q);
-                    const double         flux_w = grad_omega[q] * grad_w;
+                    const Tensor<1, dim> &grad_w = shape_grad[i];
+                    const double          flux_w = grad_omega[q] * grad_w;
                     cell_rhs(i) += viscosity * flux_w * dV;
                     if (forcing)
-                      cell_rhs(i) -= forcing->value(x, omega_component) *
-                                     fe_values[omega].value(i, q) * dV;
+                      cell_rhs(i) -= f_omega * shape_value[i] * dV;
                     if (matrix)
                       for (unsigned int j = 0; j < dofs_per_cell; ++j)
                         {
-                          const unsigned int cj =
-                            fe->system_to_component_index(j).first;
-                          if (cj == omega_component)
+                          if (component[j] == omega_component)
                             cell_matrix(i, j) +=
-                              viscosity *
-                              (fe_values[omega].gradient(j, q) * grad_w) * dV;
+                              viscosity * (shape_grad[j] * grad_w) * dV;
                           else
-                            cell_matrix(i, j) += -viscosity * flux_w *
-                                                 fe_values[h].value(j, q) * dV;
+                            cell_matrix(i, j) +=
+                              -viscosity * flux_w * shape_value[j] * dV;
                         }
                   }
                 else
                   {
-                    const double         psi      = fe_values[h].value(i, q);
-                    const Tensor<1, dim> grad_psi = fe_values[h].gradient(i, q);
-                    const double         flux_psi = grad_h[q] * grad_psi;
-                    cell_rhs(i) +=
-                      (g * flux_psi + (g - G.value) * K.value * psi) * dV;
+                    const double          psi      = shape_value[i];
+                    const Tensor<1, dim> &grad_psi = shape_grad[i];
+                    const double          flux_psi = grad_h[q] * grad_psi;
+                    if (logarithmic_rows)
+                      cell_rhs(i) += (flux_psi - gh2 * psi + S * psi) * dV;
+                    else
+                      cell_rhs(i) +=
+                        (g * flux_psi + (g - G.value) * K.value * psi) * dV;
                     if (forcing)
-                      cell_rhs(i) -= forcing->value(x, h_component) * psi * dV;
+                      cell_rhs(i) -=
+                        f_h * (logarithmic_rows ? inv_g : 1.) * psi * dV;
                     if (matrix)
                       for (unsigned int j = 0; j < dofs_per_cell; ++j)
                         {
-                          const unsigned int cj =
-                            fe->system_to_component_index(j).first;
-                          if (cj == h_component)
+                          if (component[j] == h_component)
                             {
-                              const double phi = fe_values[h].value(j, q);
+                              const double phi = shape_value[j];
+                              const Tensor<1, dim> &grad_phi = shape_grad[j];
+                              // linear rows: d(g grad h)/dh = g phi grad h +
+                              // g grad phi; logarithmic: grad phi, and
+                              // d(-|grad h|^2)/dh = -2 grad h . grad phi
                               cell_matrix(i, j) +=
-                                (g * phi * flux_psi +
-                                 g * (fe_values[h].gradient(j, q) * grad_psi) +
-                                 (g * phi * K.value +
-                                  dsource_dmu * dmu_dh * phi) *
-                                   psi) *
+                                (logarithmic_rows ?
+                                   (grad_phi * grad_psi) -
+                                     2. * (grad_h[q] * grad_phi) * psi +
+                                     (dS_dh + dS_dmu * dmu_dh) * phi * psi :
+                                   g * phi * flux_psi +
+                                     g * (grad_phi * grad_psi) +
+                                     (g * phi * K.value +
+                                      dsource_dmu * dmu_dh * phi) *
+                                       psi) *
                                 dV;
                             }
                           else
-                            cell_matrix(i, j) +=
-                              dsource_dmu *
-                              (dmu_dgrad * fe_values[omega].gradient(j, q)) *
-                              psi * dV;
+                            cell_matrix(i, j) += dS_dmu *
+                                                 (dmu_dgrad * shape_grad[j]) *
+                                                 psi * dV;
                         }
                   }
               }

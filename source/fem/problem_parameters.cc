@@ -297,6 +297,18 @@ namespace granulo::fem
     prm.declare_entry("Mesh grading along z", "1", Double(1., 1e6),
                       "2D: ratio of the largest to the smallest cell along "
                       "z (>= 1); cells grow from the bottom. 1: uniform.");
+    prm.declare_entry(
+      "Fluidity test function", "automatic",
+      Selection("automatic|psi|psi/g"),
+      "Non-local model: how the fluidity equation div grad g = (g - g_loc) "
+      "/ xi^2 is tested. psi: with the shape functions (Galerkin in g, "
+      "linear in g). psi/g: with psi / g, which makes it the Riccati equation "
+      "grad^2 h + |grad h|^2 = (1 - g_loc / g) / xi^2 in h = ln g; its "
+      "Newton step can lower a creeping tail by many e-folds at once, where "
+      "the linear form's step in h is at least -1 (one e-fold per "
+      "iteration). Both converge to the same solution under refinement; "
+      "on a given mesh they differ by the discretisation error. automatic: "
+      "psi in 1D (the validated 1D default), psi/g in 2D.");
     prm.leave_subsection();
   }
 
@@ -310,6 +322,13 @@ namespace granulo::fem
     n_cells_along_z = prm.get_integer("Number of cells along z");
     mesh_grading    = prm.get_double("Mesh grading");
     mesh_grading_z  = prm.get_double("Mesh grading along z");
+    {
+      const std::string t = prm.get("Fluidity test function");
+      fluidity_test_function =
+        t == "psi"   ? FluidityTestFunction::psi :
+        t == "psi/g" ? FluidityTestFunction::psi_over_g :
+                       FluidityTestFunction::automatic;
+    }
     prm.leave_subsection();
   }
 
@@ -332,6 +351,14 @@ namespace granulo::fem
     prm.declare_entry("Line search", "true", Bool(),
                       "Backtracking (Armijo) line search on the scaled "
                       "residual.");
+    prm.declare_entry(
+      "Omega solve in line search", "automatic", Selection("automatic|true|false"),
+      "Non-local Newton: at every trial step of the line search, replace "
+      "omega by the solution of the omega equation at the trial fluidity "
+      "(linear in omega at fixed g: one more linear solve per trial), so "
+      "that the merit judges the fluidity step, not the error of the "
+      "linearised omega where ln g changes by many e-folds. automatic: "
+      "true in 2D, false in 1D.");
     prm.declare_entry("Verbose", "true", Bool(),
                       "Print the residual of every iteration.");
     prm.declare_entry(
@@ -357,6 +384,12 @@ namespace granulo::fem
     line_search    = prm.get_bool("Line search");
     verbose        = prm.get_bool("Verbose");
     shooting       = prm.get_bool("Stress level shooting");
+    {
+      const std::string t = prm.get("Omega solve in line search");
+      omega_solve_in_line_search = t == "true"  ? Switch::on :
+                                   t == "false" ? Switch::off :
+                                                  Switch::automatic;
+    }
     prm.leave_subsection();
   }
 

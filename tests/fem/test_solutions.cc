@@ -304,9 +304,14 @@ TEST(Solutions, TwoDimensionalAnnulusWithFreeEndsReducesToTheRadialProblem)
 {
   // Meridional (r,z) solver on a cell whose bottom and top are traction
   // free with zero fluidity flux, under uniform pressure: the flow cannot
-  // depend on z, so the 2D solution must be the 1D one (same radial mesh).
-  const std::vector<std::string> common = {"Discretization/Degree=2",
-                                           "Discretization/Number of cells=60"};
+  // depend on z, so the 2D solution must be the 1D one (same radial mesh,
+  // same weak form: each fluidity test function in turn).
+  for (const std::string test_function : {"psi", "psi/g"})
+  {
+  SCOPED_TRACE("Fluidity test function = " + test_function);
+  const std::vector<std::string> common = {
+    "Discretization/Degree=2", "Discretization/Number of cells=60",
+    "Discretization/Fluidity test function=" + test_function};
   auto p1 = read_prm("prm/couette-1d-nonlocal.prm", common);
   auto overrides = common;
   overrides.push_back("Dimension=2");
@@ -351,6 +356,7 @@ TEST(Solutions, TwoDimensionalAnnulusWithFreeEndsReducesToTheRadialProblem)
         EXPECT_NEAR(v2.velocity / v1.velocity, 1., 1e-7) << r << ", " << z;
         EXPECT_NEAR(v2.g / v1.g, 1., 1e-7) << r << ", " << z;
       }
+  }
 }
 
 // The Picard baseline reaches the same discrete solution as Newton (both

@@ -94,6 +94,14 @@ namespace granulo::fem
     void save(VectorType &state) const override;
     void restore(const VectorType &state) override;
     bool line_search() const override { return params.solver.line_search; }
+    bool solve_omega_in_line_search() const override
+    {
+      // (not with hanging nodes: there the omega solve at fixed ln g
+      // leaves an omega residual of ~1e-4 on the thesis cell, and Newton
+      // then converges linearly; not understood yet)
+      return nonlocal() && params.solver.solves_omega_in_line_search(dim) &&
+             hanging_node_constraints.n_constraints() == 0;
+    }
 
     void reset_linear_solves() { n_linear_solves = 0; }
 

@@ -135,6 +135,8 @@ namespace granulo::fem
 
     /// Solver settings every strategy reads.
     virtual bool line_search() const = 0;
+    /// Newton: re-solve omega at each line-search trial fluidity.
+    virtual bool solve_omega_in_line_search() const { return false; }
     virtual bool verbose() const     = 0;
   };
 } // namespace granulo::fem

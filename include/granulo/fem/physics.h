@@ -101,6 +101,10 @@ namespace granulo::fem
     /// Whether the last assembly met the Jop cap just below mu_2.
     mutable bool hit_jop_cap = false;
 
+    /// Test the fluidity equation with psi / g (its Riccati form in
+    /// h = ln g) instead of psi.
+    bool logarithmic_rows = false;
+
     /// Non-local model: body sources (f_omega, f_h) subtracted from the
     /// residual as int f_c phi dV (manufactured solutions); none if null.
     const dealii::Function<dim, double> *forcing = nullptr;

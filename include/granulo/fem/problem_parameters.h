@@ -116,6 +116,23 @@ namespace granulo::fem
     unsigned int n_cells_along_z = 8;
     double       mesh_grading    = 1.;
     double       mesh_grading_z  = 1.;
+    /// Test functions of the fluidity equation: psi (linear in g) or
+    /// psi / g (its Riccati form in ln g); automatic: psi in 1D, psi / g in
+    /// 2D.
+    enum class FluidityTestFunction
+    {
+      automatic,
+      psi,
+      psi_over_g
+    };
+    FluidityTestFunction fluidity_test_function =
+      FluidityTestFunction::automatic;
+    bool logarithmic_fluidity_rows(const unsigned int dim) const
+    {
+      return fluidity_test_function == FluidityTestFunction::psi_over_g ||
+             (fluidity_test_function == FluidityTestFunction::automatic &&
+              dim == 2);
+    }
 
     static void declare_parameters(dealii::ParameterHandler &prm);
     void parse_parameters(dealii::ParameterHandler &prm,
@@ -137,6 +154,20 @@ namespace granulo::fem
     bool         verbose        = true;
     /// 1D non-local model: start from the stress-level shooting state.
     bool         shooting       = true;
+    /// Non-local Newton: omega re-solved at each line-search trial;
+    /// automatic: in 2D only.
+    enum class Switch
+    {
+      automatic,
+      on,
+      off
+    };
+    Switch omega_solve_in_line_search = Switch::automatic;
+    bool   solves_omega_in_line_search(const unsigned int dim) const
+    {
+      return omega_solve_in_line_search == Switch::on ||
+             (omega_solve_in_line_search == Switch::automatic && dim == 2);
+    }
 
     static void declare_parameters(dealii::ParameterHandler &prm);
     void parse_parameters(dealii::ParameterHandler &prm,

@@ -53,6 +53,12 @@ namespace granulo::fem::newton
       scaled_delta(solution.size());
     double best_alpha = 0., best_norm = std::numeric_limits<double>::infinity();
     double alpha = 1.;
+    // With the omega solve, a trial is (ln g - alpha d ln g, omega(ln g)):
+    // the omega of the linearisation is wrong by far more than the step
+    // where ln g changes by many e-folds (a creeping tail going rigid).
+    const bool project_omega =
+      frozen == Frozen::none && problem.solve_omega_in_line_search();
+    VectorType best_trial;
     for (unsigned int k = 0; k < 12; ++k, alpha *= 0.5)
       {
         scaled_delta.equ(alpha, delta);
@@ -60,12 +66,28 @@ namespace granulo::fem::newton
         trial -= scaled_delta;
         if (!problem.all_finite(trial))
           continue;
+        if (project_omega)
+          {
+            // the omega equation is linear in omega at fixed g: one step
+            // with ln g frozen solves it
+            problem.assemble_jacobian(trial, Frozen::log_fluidity, R_trial,
+                                      nullptr, false);
+            VectorType d_omega(solution.size());
+            if (!problem.solve_linearised(Frozen::log_fluidity, R_trial,
+                                          d_omega))
+              continue;
+            trial -= d_omega;
+            if (!problem.all_finite(trial))
+              continue;
+          }
         problem.assemble_residual(trial, frozen, R_trial);
         const double n = problem.merit(R_trial);
         if (n < best_norm)
           {
             best_norm  = n;
             best_alpha = alpha;
+            if (project_omega)
+              best_trial = trial;
           }
         // The root mean square merit reaches round-off while the relative
         // residual of small omega values can still fall: a step that
@@ -75,11 +97,18 @@ namespace granulo::fem::newton
               (1. - 1e-4 * alpha) * norm)
           {
             best_alpha = alpha;
+            if (project_omega)
+              best_trial = trial;
             break;
           }
       }
     if (best_alpha == 0.)
       return -1.;
+    if (project_omega)
+      {
+        solution = best_trial;
+        return best_alpha;
+      }
     scaled_delta.equ(best_alpha, delta);
     solution -= scaled_delta;
     return best_alpha;
