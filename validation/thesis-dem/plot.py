@@ -6,8 +6,9 @@ results.csv (lambda per layer beside the thesis value).
 
 usage: plot.py [VARIANT]   (VARIANT = with-bottom: data/with-bottom/,
                             output/fit-with-bottom-*/, profiles-with-bottom.png,
-                            results-with-bottom.csv; VARIANT = one-plate: the
-                            same for the one-piece top plate)"""
+                            results-with-bottom.csv; the same for seed2 (the
+                            second seed), one-plate (the one-piece top plate)
+                            and one-plate-with-bottom (both))"""
 import csv
 import json
 import math
@@ -58,9 +59,10 @@ for ax in (a, b):
     ax.set_ylabel("$v_\\theta$ [m/s]")
 b.set_yscale("log")
 a.legend(fontsize=7)
-plate = {"": "6 top rings", "one-plate": "one-piece top plate", "with-bottom": "one-piece top plate"}[variant]
+plate = {"": "6 top rings", "seed2": "6 top rings, seed 2", "with-bottom": "6 top rings",
+         "one-plate": "one-piece top plate", "one-plate-with-bottom": "one-piece top plate"}[variant]
 fig.suptitle("bottom-driven annulus (R = 20-35 mm, bottom%s at 10 rad/s, P = 10 kPa, %s, $d_L/d_S$ = 1.5)"
-             % (" and inner cylinder" if variant == "with-bottom" else "", plate), fontsize=9)
+             % (" and inner cylinder" if variant.endswith("with-bottom") else "", plate), fontsize=9)
 fig.tight_layout()
 fig.savefig(os.path.join(here, "profiles%s.png" % suffix), dpi=120)
 with open(os.path.join(here, "results%s.csv" % suffix), "w", newline="") as f:
