@@ -178,7 +178,7 @@ namespace granulo::fit
                                                 0.1 * (hi - lo), 0.25, prm_file + " (" + name + ")");
             b = {{"lambda", r.lambda}, {"ci95", {r.ci95_low, r.ci95_high}},
                  {"lambda_over_d", r.lambda / scene.material.grain_diameter},
-                 {"points", r.n_used}, {"holds_to_distance", r.x_holds}};
+                 {"points", r.n_used}, {"holds_to_distance", r.n_holds > 0 ? nlohmann::json(r.x_holds) : nlohmann::json()}};
           }
         catch (const std::exception &e)
           {

@@ -50,7 +50,7 @@ namespace granulo::fit
     res.ci95_high = res.ls.parameters[0].ci95_high;
     res.n_used    = idx.size();
     res.x_first   = x[idx.front()];
-    res.x_holds   = res.x_first;
+    res.x_holds   = std::nan("");
     for (const std::size_t i : idx)
       {
         const double model = std::abs(v0) * std::exp(-(x[i] - x0) / res.lambda);
@@ -60,6 +60,7 @@ namespace granulo::fit
         if (dev > std::max(tolerance, two_sigma))
           break;
         res.x_holds = x[i];
+        ++res.n_holds;
       }
     return res;
   }
@@ -112,16 +113,25 @@ namespace granulo::fit
       data.has_errors ? "sum of (ln(v_model/v_data) / (err/|v_data|))^2" :
                         "sum of ln(v_model/v_data)^2 (equal weights)";
     out.extra["lambda_over_d"] = band.lambda / scene.material.grain_diameter;
-    out.extra["fit_holds"] = {{"from", band.x_first}, {"to", band.x_holds},
+    // "to" is null when already the first point is off: the fit holds
+    // nowhere, not at the first point.
+    out.extra["fit_holds"] = {{"from", band.x_first},
+                              {"to", band.n_holds > 0 ? nlohmann::json(band.x_holds) : nlohmann::json()},
+                              {"points", band.n_holds},
                               {"criterion", "every point from the first within " +
                                               std::to_string(fit.agreement_tolerance) +
-                                              " relative deviation or two standard errors"}};
+                                              " relative deviation or two standard errors "
+                                              "(to = null, points = 0: the first point is off)"}};
     out.extra["left_out_below_velocity_floor"] = data.n_below_floor;
     out.extra["left_out_small_displacement"]   = data.n_small_displacement;
     out.extra["left_out_missing_values"]       = data.n_missing;
     std::ostringstream t;
     t << "shear band: lambda = " << band.lambda * 1e3 << " mm [" << band.ci95_low * 1e3 << ", "
-      << band.ci95_high * 1e3 << "], holds on r in [" << band.x_first << ", " << band.x_holds << "] m";
+      << band.ci95_high * 1e3 << "], ";
+    if (band.n_holds > 0)
+      t << "holds on r in [" << band.x_first << ", " << band.x_holds << "] m";
+    else
+      t << "holds nowhere (the first point, r = " << band.x_first << " m, is off)";
     out.title = t.str();
     return out;
   }

@@ -275,6 +275,36 @@ TEST(ShearBandFit, ExactExponential)
   const auto out = fit::fit_shear_band(couette(), fit_of(file, fit::FitParameters::Type::shear_band));
   EXPECT_NEAR(out.fits[0].values[0], lambda, 1e-10 * lambda);
   EXPECT_NEAR(out.extra["fit_holds"]["to"].get<double>(), 0.12, 1e-12);
+  EXPECT_EQ(out.extra["fit_holds"]["points"].get<unsigned>(), 50u);
+}
+
+// A profile whose first point is far below the model (a bottom-driven cell,
+// where the grains at the inner cylinder slip): the fit holds nowhere.
+// Before, fit_holds reported "to" = the first point's r, as if it held
+// there (validation/thesis-dem: "holds to 21.65 mm" with the first bin at a
+// third of Omega R_in).
+TEST(ShearBandFit, HoldsNowhereWhenTheFirstPointIsOff)
+{
+  const double R_in = 0.06, Omega = 1., lambda = 8.2e-3;
+  const std::string file = temp_file("band-first-off.csv");
+  {
+    std::ofstream out(file);
+    out << std::setprecision(16) << "r,v_theta\n";
+    for (int i = 0; i < 20; ++i)
+      {
+        const double r = R_in + 0.03 * i / 19.;
+        out << r << ',' << Omega * R_in * std::exp(-(r - R_in) / lambda) * (i == 0 ? 0.3 : 1.)
+            << '\n';
+      }
+  }
+  const auto out = fit::fit_shear_band(couette(), fit_of(file, fit::FitParameters::Type::shear_band));
+  // equal weights in ln v: the 19 exact points keep lambda close; the first
+  // point stays a factor ~3 below the model, beyond the 25 % tolerance
+  EXPECT_NEAR(out.fits[0].values[0], lambda, 0.2 * lambda);
+  EXPECT_EQ(out.extra["fit_holds"]["points"].get<unsigned>(), 0u);
+  EXPECT_TRUE(out.extra["fit_holds"]["to"].is_null());
+  EXPECT_NEAR(out.extra["fit_holds"]["from"].get<double>(), R_in, 1e-15);
+  EXPECT_NE(out.title.find("holds nowhere"), std::string::npos) << out.title;
 }
 
 // Bins whose grains moved less than a diameter (granulo dem's

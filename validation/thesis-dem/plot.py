@@ -39,12 +39,15 @@ for name in ("bottom", "mid"):
     path = os.path.join(here, "output", "fit%s-%s" % (suffix, name))
     if not os.path.exists(os.path.join(path, "fit.json")):
         results.append(dict(layer=name, lambda_mm=float("nan"), ci_low=float("nan"),
-                            ci_high=float("nan"), holds_to_mm=float("nan"), reduced_chi2=float("nan")))
+                            ci_high=float("nan"), holds_to_mm=float("nan"), points_holding=float("nan"),
+                            reduced_chi2=float("nan")))
         continue
     fj = json.load(open(os.path.join(path, "fit.json")))
     p = fj["parameters"]["Shear band width"]
     results.append(dict(layer=name, lambda_mm=p["value"] * 1e3, ci_low=p["ci95"][0] * 1e3,
-                        ci_high=p["ci95"][1] * 1e3, holds_to_mm=fj["fit_holds"]["to"] * 1e3,
+                        ci_high=p["ci95"][1] * 1e3,
+                        holds_to_mm=(fj["fit_holds"]["to"] or float("nan")) * 1e3,
+                        points_holding=fj["fit_holds"].get("points", float("nan")),
                         reduced_chi2=fj.get("reduced_chi2", float("nan"))))
     curve = list(csv.DictReader(open(os.path.join(path, "fit_curve.csv"))))
     x = [float(c["x"]) * 1e3 for c in curve]

@@ -110,9 +110,11 @@ namespace granulo::fit
     LeastSquaresResult ls;
     double             lambda, ci95_low, ci95_high;
     /// The fit holds (every point from the first within the agreement
-    /// tolerance, in ratio, or within two standard errors) on [x_first, x_holds].
+    /// tolerance, in ratio, or within two standard errors) on [x_first,
+    /// x_holds]: the first n_holds fitted points. If already the first
+    /// point is off, n_holds = 0 and x_holds is NaN (it holds nowhere).
     double             x_first, x_holds;
-    unsigned int       n_used;
+    unsigned int       n_used, n_holds = 0;
   };
   ShearBandResult fit_exponential_band(const std::vector<double> &x,
                                        const std::vector<double> &v,
