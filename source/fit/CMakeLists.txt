@@ -28,7 +28,8 @@ add_library(granulo_fit STATIC
   dem_fields_fit.cc
   shear_band_fit.cc
   fit_command.cc
-  compare_command.cc)
+  compare_command.cc
+  compare_2d.cc)
 granulo_setup_target(granulo_fit)
 target_include_directories(granulo_fit PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
 target_link_libraries(granulo_fit granulo_fit_light granulo_fem granulo_core_dealii granulo_core

@@ -1,6 +1,7 @@
-// granulo compare: the local and the non-local model on the same 1D scene,
+// granulo compare: the local and the non-local model on the same scene,
 // with a report of where and by how much the local model under-predicts the
-// creeping tail.
+// creeping tail. This file: the parameters, the pieces both reports share
+// and the 1D report; the 2D report is compare_2d.cc.
 
 #include <deal.II/base/parameter_handler.h>
 #include <deal.II/base/timer.h>
@@ -11,6 +12,8 @@
 #include <granulo/fem/commands.h>
 #include <granulo/fit/fits.h>
 
+#include "compare.h"
+
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -19,10 +22,97 @@
 #include <iostream>
 #include <sstream>
 
+namespace granulo::fit::compare
+{
+  std::string fmt(const double v, const int digits)
+  {
+    std::ostringstream s;
+    s << std::setprecision(digits) << v;
+    return s.str();
+  }
+
+  template <int dim>
+  ModelRun<dim>::ModelRun() = default;
+  template <int dim>
+  ModelRun<dim>::ModelRun(ModelRun &&) noexcept = default;
+  template <int dim>
+  ModelRun<dim>::~ModelRun() = default;
+
+  template <int dim>
+  ModelRun<dim> run_model(fem::ProblemParameters p, const fem::Rheology::Model model,
+                          const std::string &prm_file)
+  {
+    p.rheology.model = model;
+    p.solver.verbose = false;
+    ModelRun<dim> r;
+    r.solver = std::make_unique<fem::SteadySolver<dim>>(p);
+    r.solver->setup();
+    r.report = r.solver->solve();
+    if (!r.report.converged)
+      throw core::SolveError(prm_file + ": the " + p.rheology.model_name() +
+                             " solve failed: " + r.report.failure_reason +
+                             "; no output written");
+    return r;
+  }
+
+  template struct ModelRun<1>;
+  template struct ModelRun<2>;
+  template ModelRun<1> run_model<1>(fem::ProblemParameters, fem::Rheology::Model,
+                                    const std::string &);
+  template ModelRun<2> run_model<2>(fem::ProblemParameters, fem::Rheology::Model,
+                                    const std::string &);
+
+  VelocityData read_data(const Settings &s, const fem::ProblemParameters &scene)
+  {
+    if (s.data_entry.empty())
+      return {};
+    FitParameters f = s.data_reading;
+    namespace fs    = std::filesystem;
+    const fs::path p(s.data_entry);
+    f.data_file = p.is_absolute() ? p.string() :
+                                    (fs::path(s.prm_file).parent_path() / p).lexically_normal().string();
+    return read_velocity_profile(f, scene);
+  }
+
+  nlohmann::json band_fit(const std::vector<double> &dist, const std::vector<double> &u,
+                          const std::vector<bool> &used, const double u_wall,
+                          const double lambda_start, const double grain_diameter,
+                          const std::string &context)
+  {
+    std::vector<double> none(u.size(), 0.);
+    nlohmann::json      b;
+    try
+      {
+        const auto r = fit_exponential_band(dist, u, none, used, u_wall, 0., lambda_start, 0.25,
+                                            context);
+        double ss = 0;
+        unsigned int n = 0;
+        for (std::size_t i = 0; i < u.size(); ++i)
+          if (used[i] && u[i] > 0)
+            {
+              ss += std::pow(std::log(u_wall * std::exp(-dist[i] / r.lambda) / u[i]), 2);
+              ++n;
+            }
+        b = {{"lambda", r.lambda}, {"ci95", {r.ci95_low, r.ci95_high}},
+             {"lambda_over_d", r.lambda / grain_diameter},
+             {"points", r.n_used}, {"holds_from_distance", r.x_first},
+             {"holds_to_distance", r.x_holds},
+             {"rms_ln_misfit", std::sqrt(ss / std::max(n, 1u))}};
+      }
+    catch (const std::exception &e)
+      {
+        b = {{"lambda", nullptr}, {"why", core::one_line(e.what())}};
+      }
+    return b;
+  }
+} // namespace granulo::fit::compare
+
 namespace granulo::fit
 {
   namespace
   {
+    using compare::fmt;
+
     void declare_compare_parameters(dealii::ParameterHandler &prm)
     {
       using namespace dealii::Patterns;
@@ -31,6 +121,11 @@ namespace granulo::fit
                         "Optional measured profile (r or y, v_theta or v_x, optional "
                         "*_err) drawn with both models and scored against each (rms of "
                         "ln(v_model/v_data)); relative to this file's folder.");
+      prm.declare_entry("Profile", "surface", Selection("surface|bottom|mid-height"),
+                        "Dimension = 2: the radial line of the solution the data file is "
+                        "compared with, as Fit/Profile: surface (z = H, profile.csv), bottom "
+                        "(z = min(d, H/2), profile_bottom.csv), mid-height (z = H/2, "
+                        "profile_mid_height.csv). Both models are reported on all three.");
       // how the data file is read: the entries of the same names in
       // subsection Fit of granulo fit
       prm.declare_entry("Missing values", "skip at ends", Selection("skip at ends|skip|refuse"),
@@ -48,63 +143,56 @@ namespace granulo::fit
                         "drawn but not scored.");
       prm.declare_entry("Band fit floor", "1e-3", Double(0., 1.),
                         "lambda of each model: v = v_wall exp(-distance/lambda) fitted in "
-                        "ln v to the points with v/v_wall above this fraction.");
+                        "ln v to the points with v/v_wall above this fraction (2D: v_wall = "
+                        "Omega R_in, Omega the driving wall's angular velocity, distance "
+                        "r - R_in: thesis Eq. 4.1 on every line).");
       prm.declare_entry("Plot floor", "1e-12", Double(0., 1.),
                         "Lower end of the log velocity axis, relative to the wall speed.");
       prm.leave_subsection();
     }
 
-    std::string fmt(const double v, const int digits = 4)
-    {
-      std::ostringstream s;
-      s << std::setprecision(digits) << v;
-      return s.str();
-    }
-
-    struct ModelRun
-    {
-      std::unique_ptr<fem::SteadySolver<1>> solver;
-      fem::SolveReport                      report;
-    };
-
-    ModelRun run_model(fem::ProblemParameters p, const fem::Rheology::Model model,
-                       const std::string &prm_file)
-    {
-      p.rheology.model  = model;
-      p.solver.verbose  = false;
-      ModelRun r;
-      r.solver = std::make_unique<fem::SteadySolver<1>>(p);
-      r.solver->setup();
-      r.report = r.solver->solve();
-      if (!r.report.converged)
-        throw core::SolveError(prm_file + ": the " + p.rheology.model_name() +
-                               " solve failed: " + r.report.failure_reason +
-                               "; no output written");
-      return r;
-    }
+    int run_1d(const compare::Settings &settings, const fem::ProblemParameters &scene,
+               dealii::ParameterHandler &prm);
 
     int run_compare(dealii::ParameterHandler &prm, const std::string &prm_file)
     {
-      dealii::Timer          timer;
       fem::ProblemParameters scene;
       scene.parse_parameters(prm, prm_file);
+      compare::Settings s;
+      s.prm_file = prm_file;
       prm.enter_subsection("Compare");
-      const std::string data_entry = prm.get("Data file");
-      const double      band_floor = prm.get_double("Band fit floor");
-      const double      plot_floor = prm.get_double("Plot floor");
-      FitParameters     data_reading; // how the data file is read
-      data_reading.prm_file             = prm_file;
-      data_reading.section              = "Compare";
-      const std::string missing         = prm.get("Missing values");
-      data_reading.missing_values       = missing == "skip"   ? FitParameters::MissingValues::skip :
-                                          missing == "refuse" ? FitParameters::MissingValues::refuse :
-                                                                FitParameters::MissingValues::skip_at_ends;
+      s.data_entry                 = prm.get("Data file");
+      s.band_floor                 = prm.get_double("Band fit floor");
+      s.plot_floor                 = prm.get_double("Plot floor");
+      FitParameters &data_reading  = s.data_reading; // how the data file is read
+      data_reading.prm_file        = prm_file;
+      data_reading.section         = "Compare";
+      const std::string missing    = prm.get("Missing values");
+      data_reading.missing_values  = missing == "skip"   ? FitParameters::MissingValues::skip :
+                                     missing == "refuse" ? FitParameters::MissingValues::refuse :
+                                                           FitParameters::MissingValues::skip_at_ends;
       data_reading.velocity_floor       = prm.get_double("Velocity floor");
       data_reading.minimum_displacement = prm.get_double("Minimum displacement");
+      const std::string line            = prm.get("Profile");
+      data_reading.profile_line = line == "bottom"     ? FitParameters::ProfileLine::bottom :
+                                  line == "mid-height" ? FitParameters::ProfileLine::mid_height :
+                                                         FitParameters::ProfileLine::surface;
       prm.leave_subsection();
-      if (scene.dimension != 1)
-        throw core::InputError(prm_file + ": Dimension: granulo compare runs the 1D "
-                               "solver (set Dimension = 1)");
+      if (scene.dimension == 1 && data_reading.profile_line != FitParameters::ProfileLine::surface)
+        throw core::InputError(prm_file + ": Compare/Profile: a 1D scene has one profile (the "
+                               "whole gap); bottom and mid-height name lines of a 2D scene "
+                               "(leave the default)");
+      return scene.dimension == 1 ? run_1d(s, scene, prm) : compare::run_2d(s, scene, prm);
+    }
+
+    int run_1d(const compare::Settings &settings, const fem::ProblemParameters &scene,
+               dealii::ParameterHandler &prm)
+    {
+      dealii::Timer      timer;
+      const std::string &prm_file   = settings.prm_file;
+      const std::string &data_entry = settings.data_entry;
+      const double       band_floor = settings.band_floor;
+      const double       plot_floor = settings.plot_floor;
       core::StagedOutputDirectory output(scene.output_directory);
 
       const bool axisymmetric =
@@ -125,21 +213,12 @@ namespace granulo::fit
         axisymmetric ? std::abs(bc.inner_wall_angular_velocity - bc.outer_wall_angular_velocity) * lo :
                        std::abs(bc.top_wall_velocity - bc.bottom_wall_velocity);
 
-      VelocityData data;
-      bool         have_data = !data_entry.empty();
-      if (have_data)
-        {
-          FitParameters f = data_reading;
-          namespace fs = std::filesystem;
-          const fs::path p(data_entry);
-          f.data_file = p.is_absolute() ? p.string() :
-                                          (fs::path(prm_file).parent_path() / p).lexically_normal().string();
-          data = read_velocity_profile(f, scene);
-        }
+      const VelocityData data      = compare::read_data(settings, scene);
+      const bool         have_data = !data_entry.empty();
 
       std::cout << "granulo compare " << prm_file << ": local and non-local model" << std::endl;
-      const ModelRun nonlocal = run_model(scene, fem::Rheology::Model::nonlocal, prm_file);
-      const ModelRun local    = run_model(scene, fem::Rheology::Model::local, prm_file);
+      const auto nonlocal = compare::run_model<1>(scene, fem::Rheology::Model::nonlocal, prm_file);
+      const auto local    = compare::run_model<1>(scene, fem::Rheology::Model::local, prm_file);
 
       const auto         prof = nonlocal.solver->profile();
       const std::string  xname = axisymmetric ? "r" : "y";
@@ -170,21 +249,8 @@ namespace granulo::fit
         std::vector<bool> used(u.size());
         for (std::size_t i = 0; i < u.size(); ++i)
           used[i] = u[i] >= band_floor * u_wall && !(&u == &u_l && rigid[i]);
-        std::vector<double> none(u.size(), 0.);
-        nlohmann::json      b;
-        try
-          {
-            const auto r = fit_exponential_band(dist, u, none, used, u_wall, 0.,
-                                                0.1 * (hi - lo), 0.25, prm_file + " (" + name + ")");
-            b = {{"lambda", r.lambda}, {"ci95", {r.ci95_low, r.ci95_high}},
-                 {"lambda_over_d", r.lambda / scene.material.grain_diameter},
-                 {"points", r.n_used}, {"holds_to_distance", r.x_holds}};
-          }
-        catch (const std::exception &e)
-          {
-            b = {{"lambda", nullptr}, {"why", core::one_line(e.what())}};
-          }
-        return b;
+        return compare::band_fit(dist, u, used, u_wall, 0.1 * (hi - lo),
+                                 scene.material.grain_diameter, prm_file + " (" + name + ")");
       };
       j["lambda"]["nonlocal"] = band_of(u_nl, "non-local");
       j["lambda"]["local"]    = band_of(u_l, "local");

@@ -77,11 +77,8 @@ def fit_plot(folder, spec):
     fig.savefig(os.path.join(folder, spec.get("output", "fit.png")), dpi=130)
 
 
-def compare_plot(folder, spec):
-    rows = read_csv(os.path.join(folder, "compare.csv"))
+def compare_panel(ax, rows, spec, data):
     x = col(rows, spec["x"])
-    fig, ax = plt.subplots(figsize=(6.5, 4.6))
-    data = spec.get("data")
     if data:
         e = data.get("error") or None
         ax.errorbar(data["x"], [abs(t) for t in data["v"]], yerr=e, fmt="o",
@@ -104,7 +101,23 @@ def compare_plot(folder, spec):
     ax.set_ylabel(spec.get("ylabel", "v"))
     ax.grid(alpha=0.3, which="both")
     ax.legend(fontsize=8)
-    ax.set_title(textwrap.fill(spec.get("title", ""), 70), fontsize=8)
+
+
+def compare_plot(folder, spec):
+    rows = read_csv(os.path.join(folder, "compare.csv"))
+    lines = spec.get("lines")
+    if lines is None:  # 1D: one profile
+        fig, ax = plt.subplots(figsize=(6.5, 4.6))
+        compare_panel(ax, rows, spec, spec.get("data"))
+        ax.set_title(textwrap.fill(spec.get("title", ""), 70), fontsize=8)
+    else:  # 2D: one panel per radial line that is not at rest
+        fig, axes = plt.subplots(1, max(len(lines), 1), figsize=(5.2 * max(len(lines), 1), 4.6),
+                                 squeeze=False)
+        for ax, line in zip(axes[0], lines):
+            compare_panel(ax, [r for r in rows if r["line"] == line["line"]], spec,
+                          line.get("data"))
+            ax.set_title("%s line, z = %.4g m" % (line["line"], line["z"]), fontsize=9)
+        fig.suptitle(textwrap.fill(spec.get("title", ""), 70 * max(len(lines), 1)), fontsize=8)
     fig.tight_layout()
     fig.savefig(os.path.join(folder, spec.get("output", "compare.png")), dpi=130)
 

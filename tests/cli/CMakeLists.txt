@@ -33,6 +33,12 @@ add_test(NAME cli.example_fit_mu_of_I
 add_test(NAME cli.example_compare_couette
          COMMAND $<TARGET_FILE:granulo> compare ${PROJECT_SOURCE_DIR}/prm/compare-couette.prm
                  --set Output/Directory=${CMAKE_CURRENT_BINARY_DIR}/compare-couette)
+add_test(NAME cli.example_compare_thesis_cell
+         COMMAND $<TARGET_FILE:granulo> compare ${PROJECT_SOURCE_DIR}/prm/compare-thesis-cell.prm
+                 --set "Discretization/Number of cells=12" --set "Discretization/Number of cells along z=6"
+                 --set Output/Directory=${CMAKE_CURRENT_BINARY_DIR}/compare-thesis-cell)
+add_test(NAME cli.compare_2d
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/compare_2d.sh $<TARGET_FILE:granulo> ${PROJECT_SOURCE_DIR})
 add_test(NAME cli.executables
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/executables.sh $<TARGET_FILE:granulo> ${PROJECT_SOURCE_DIR})
 add_test(NAME cli.dem_sweep
