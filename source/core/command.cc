@@ -56,6 +56,20 @@ namespace granulo::core
     require_some_entry(text.str(), filename, allowed);
   }
 
+  namespace
+  {
+    // The message as one write: std::cerr is unbuffered, so "prefix" <<
+    // message << endl is three writes, and under mpirun another process's
+    // output (mpirun's own abort notice) could land between the prefix and
+    // the message (cli.fit_mpi failed so on a busy machine).
+    void report_line(const std::string &prefix, const std::string &message)
+    {
+      const std::string line = prefix + message + "\n";
+      std::cerr.write(line.data(), static_cast<std::streamsize>(line.size()));
+      std::cerr.flush();
+    }
+  } // namespace
+
   int run_reporting_errors(const std::function<int()> &body)
   {
     try
@@ -64,17 +78,17 @@ namespace granulo::core
       }
     catch (const InputError &e)
       {
-        std::cerr << "granulo: error: " << e.what() << std::endl;
+        report_line("granulo: error: ", e.what());
         return 1;
       }
     catch (const SolveError &e)
       {
-        std::cerr << "granulo: solve failed: " << e.what() << std::endl;
+        report_line("granulo: solve failed: ", e.what());
         return 3;
       }
     catch (const std::exception &e)
       {
-        std::cerr << "granulo: error: " << short_message(e.what()) << std::endl;
+        report_line("granulo: error: ", short_message(e.what()));
         return 1;
       }
   }
