@@ -62,10 +62,11 @@ for ax in (a, b):
     ax.set_ylabel("$v_\\theta$ [m/s]")
 b.set_yscale("log")
 a.legend(fontsize=7)
-plate = {"": "6 top rings", "seed2": "6 top rings, seed 2", "with-bottom": "6 top rings",
-         "one-plate": "one-piece top plate", "one-plate-with-bottom": "one-piece top plate"}[variant]
+plate = "one-piece top plate" if variant.startswith("one-plate") else "6 top rings"
+if "seed" in variant:
+    plate += ", seed " + variant.split("seed")[1]
 fig.suptitle("bottom-driven annulus (R = 20-35 mm, bottom%s at 10 rad/s, P = 10 kPa, %s, $d_L/d_S$ = 1.5)"
-             % (" and inner cylinder" if variant.endswith("with-bottom") else "", plate), fontsize=9)
+             % (" and inner cylinder" if "with-bottom" in variant else "", plate), fontsize=9)
 fig.tight_layout()
 fig.savefig(os.path.join(here, "profiles%s.png" % suffix), dpi=120)
 with open(os.path.join(here, "results%s.csv" % suffix), "w", newline="") as f:

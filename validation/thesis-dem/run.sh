@@ -7,8 +7,9 @@
 #   validation/thesis-dem/run.sh build/bin/granulo [VARIANT]
 # VARIANT (data/VARIANT/, results-VARIANT.csv, profiles-VARIANT.png):
 #   (none)       stationary cylinders, bottom at 10 rad/s, top plate of 6 rings
-#   seed2        the same with Particles/Random seed = 2
+#   seed2        the same with Particles/Random seed = 2 (seedN: seed N)
 #   with-bottom  the inner cylinder turning with the bottom (6 rings too)
+#   with-bottom-seed2  that with seed 2
 # The DEM run is a reduced version of prm/dem-thesis-bottom.prm (see
 # README.md): 0.5 nominal strain of preparation, then 330,000 steps of
 # 2e-6 s, the averaging window from a quarter of them on at the earliest
@@ -29,9 +30,11 @@ cd "$here"
 extra=()
 case "$variant" in
   "") ;;
-  seed2) extra=(--set "Particles/Random seed=2") ;;
+  seed[0-9]*) extra=(--set "Particles/Random seed=${variant#seed}") ;;
   with-bottom) extra=(--set "Annular/Inner cylinder=with-bottom") ;;
-  *) echo "run.sh: unknown variant '$variant' (seed2, with-bottom)" >&2; exit 1 ;;
+  with-bottom-seed[0-9]*) extra=(--set "Annular/Inner cylinder=with-bottom"
+                                 --set "Particles/Random seed=${variant#with-bottom-seed}") ;;
+  *) echo "run.sh: unknown variant '$variant' (seedN, with-bottom, with-bottom-seedN)" >&2; exit 1 ;;
 esac
 suffix=${variant:+-$variant}
 data=data${variant:+/$variant}
