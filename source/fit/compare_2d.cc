@@ -160,10 +160,12 @@ namespace granulo::fit::compare
               o["lambda"][m]["holds_to_distance"].get<double>() >
               o["lambda"][m]["holds_from_distance"].get<double>();
 
-        // where the local model under-predicts: rigid (mu < mu_s, its
-        // speed only the regularisation's creep) or below half the
-        // non-local speed; points where both are at rest (a wall) are left out
-        std::vector<std::size_t> under, rigid;
+        // where the local model under-predicts (below half the non-local
+        // speed) and where it is rigid (mu < mu_s: at rest with a wall, its
+        // speed there only the creep of the yield-stress regularisation, or
+        // a plug turning with a moving wall); points where the non-local
+        // model is at rest (on a wall) are left out
+        std::vector<std::size_t> under, rigid, rigid_under;
         double max_ratio = 0, max_ratio_r = std::nan(""), sum_log = 0;
         for (std::size_t i = 0; i < L.r.size(); ++i)
           {
@@ -171,9 +173,11 @@ namespace granulo::fit::compare
               continue;
             if (L.rigid[i])
               rigid.push_back(i);
-            if (L.rigid[i] || L.u_l[i] < 0.5 * L.u_nl[i])
+            if (L.u_l[i] < 0.5 * L.u_nl[i])
               {
                 under.push_back(i);
+                if (L.rigid[i])
+                  rigid_under.push_back(i);
                 const double ratio = L.u_nl[i] / std::max(L.u_l[i], 1e-300);
                 sum_log += std::log(ratio);
                 if (ratio > max_ratio)
@@ -213,13 +217,14 @@ namespace granulo::fit::compare
                                 {"points", idx.size()}, {"v_nonlocal_over_v_wall", {lo, hi}}};
         };
         nlohmann::json tail = {{"local_under_predicts_by_2x", range(under)},
-                               {"local_rigid", range(rigid)}};
+                               {"local_rigid", range(rigid)},
+                               {"local_rigid_and_under_predicts", range(rigid_under)}};
         if (!under.empty())
           tail["v_nonlocal_over_v_local"] = {
             {"largest", max_ratio}, {"at_r", max_ratio_r},
             {"geometric_mean", std::exp(sum_log / under.size())},
             {"note", "over the points where the local model under-predicts by 2x or more; "
-                     "where it is rigid its speed is the creep of the yield-stress "
+                     "where it is also rigid its speed is the creep of the yield-stress "
                      "regularisation, so the ratio there is a lower bound"}};
         // a table at nine radii across the line
         nlohmann::json table = nlohmann::json::array();
@@ -236,13 +241,15 @@ namespace granulo::fit::compare
             if (L.r.empty())
               break;
             const double ratio = L.u_nl[best] / std::max(L.u_l[best], 1e-300);
+            const bool   creep = L.rigid[best] && L.u_l[best] < 0.5 * L.u_nl[best];
             table.push_back({{"r", L.r[best]}, {"v_nonlocal_over_v_wall", L.u_nl[best] / u_wall},
                              {"v_local_over_v_wall", L.u_l[best] / u_wall},
                              {"local_rigid", bool(L.rigid[best])},
                              {"v_nonlocal_over_v_local", ratio}});
             mt << "| " << fmt(L.r[best], 4) << " | " << fmt(L.u_nl[best] / u_wall, 3) << " | "
-               << fmt(L.u_l[best] / u_wall, 3) << (L.rigid[best] ? " (rigid: creep)" : "") << " | "
-               << (L.rigid[best] ? ">= " : "") << fmt(ratio, 3) << " |\n";
+               << fmt(L.u_l[best] / u_wall, 3)
+               << (creep ? " (rigid: creep)" : L.rigid[best] ? " (rigid)" : "") << " | "
+               << (creep ? ">= " : "") << fmt(ratio, 3) << " |\n";
           }
         tail["table"] = table;
         o["tail"]     = tail;
@@ -278,16 +285,20 @@ namespace granulo::fit::compare
                      << segments(under).second << "), by a factor " << fmt(std::exp(sum_log / under.size()), 3)
                      << " (geometric mean) and up to " << fmt(max_ratio, 3) << " (at r = "
                      << fmt(max_ratio_r, 5) << " m)";
-            if (!rigid.empty())
-              md_lines << "; it is rigid (mu < mu_s) on " << rigid.size() << " points ("
-                       << segments(rigid).second << "), where the non-local model moves at "
-                       << fmt(tail["local_rigid"]["v_nonlocal_over_v_wall"][0].get<double>(), 3)
+            if (!rigid_under.empty())
+              md_lines << "; of these, it is rigid (mu < mu_s) on " << rigid_under.size()
+                       << " (" << segments(rigid_under).second
+                       << "), where the non-local model moves at "
+                       << fmt(tail["local_rigid_and_under_predicts"]["v_nonlocal_over_v_wall"][0].get<double>(), 3)
                        << " - "
-                       << fmt(tail["local_rigid"]["v_nonlocal_over_v_wall"][1].get<double>(), 3)
-                       << " v_wall (local speeds there are only the creep of the yield-stress "
-                          "regularisation, so these ratios are lower bounds)";
+                       << fmt(tail["local_rigid_and_under_predicts"]["v_nonlocal_over_v_wall"][1].get<double>(), 3)
+                       << " v_wall: the local speeds there are only the creep of the yield-stress "
+                          "regularisation, so these ratios are lower bounds";
             md_lines << ".\n";
           }
+        if (!rigid.empty())
+          md_lines << "The local model is rigid (mu < mu_s) on " << rigid.size() << " points ("
+                   << segments(rigid).second << ").\n";
         md_lines << '\n' << mt.str();
       }
     j["lines"] = jl;

@@ -76,7 +76,7 @@ for line, name in (("bottom", "profile_bottom.csv"), ("mid-height", "profile_mid
         vn, vl, rigid = abs(float(a["v_theta"])), abs(float(b["v_theta"])), float(b["mu"]) < mu_s
         if vn <= 1e-12 * v_wall:
             continue
-        if rigid or vl < 0.5 * vn:
+        if vl < 0.5 * vn:
             under.append(float(a["r"]))
             logs.append(math.log(vn / vl))
     t = lines[line]["tail"]
@@ -104,6 +104,21 @@ for model in ("nonlocal", "local"):
     assert got["points"] == len(pts), (model, got, len(pts))
     assert abs(got["lambda"] / lam - 1) < 1e-6, (model, got["lambda"], lam)
     print(model, "mid-height lambda, inner cylinder turning:", got["lambda"], "recomputed", lam)
+# a rigid plug turning with a moving wall is not under-predicted (regression:
+# compare counted every rigid point as under-predicted, true only of plugs at
+# rest): with the inner cylinder turning, the local model's grains next to it
+# on the bottom line turn with it and the plate
+for line in ("mid-height", "bottom"):
+    rows = [r for r in csv.DictReader(open("cmp-inner/compare.csv")) if r["line"] == line]
+    under = [r for r in rows if float(r["v_nonlocal"]) > 1e-12 * v_wall and
+             float(r["v_local"]) < 0.5 * float(r["v_nonlocal"])]
+    plug = [r for r in rows if int(r["local_rigid"]) and float(r["v_local"]) >= 0.5 * float(r["v_nonlocal"])]
+    t = {o["line"]: o for o in k["lines"]}[line]["tail"]
+    got = t["local_under_predicts_by_2x"]["points"] if t["local_under_predicts_by_2x"] else 0
+    assert got == len(under), (line, got, len(under))
+    if line == "bottom":
+        assert len(plug) >= 5, len(plug)
+        assert t["local_rigid"]["points"] == len(plug), (t["local_rigid"], len(plug))
 # a data file: the non-local solve's bottom profile, on the right and the wrong line
 a = json.load(open("cmp-bottom/compare.json"))["data"]
 b = json.load(open("cmp-mid/compare.json"))["data"]
