@@ -6,8 +6,9 @@ results.csv (lambda per layer beside the thesis value).
 
 usage: plot.py [VARIANT]   (VARIANT = with-bottom: data/with-bottom/,
                             output/fit-with-bottom-*/, profiles-with-bottom.png,
-                            results-with-bottom.csv; VARIANT = one-plate: the
-                            same for the one-piece top plate)"""
+                            results-with-bottom.csv; the same for seed2 (the
+                            second seed), one-plate (the one-piece top plate)
+                            and one-plate-with-bottom (both))"""
 import csv
 import json
 import math
@@ -38,12 +39,15 @@ for name in ("bottom", "mid"):
     path = os.path.join(here, "output", "fit%s-%s" % (suffix, name))
     if not os.path.exists(os.path.join(path, "fit.json")):
         results.append(dict(layer=name, lambda_mm=float("nan"), ci_low=float("nan"),
-                            ci_high=float("nan"), holds_to_mm=float("nan"), reduced_chi2=float("nan")))
+                            ci_high=float("nan"), holds_to_mm=float("nan"), points_holding=float("nan"),
+                            reduced_chi2=float("nan")))
         continue
     fj = json.load(open(os.path.join(path, "fit.json")))
     p = fj["parameters"]["Shear band width"]
     results.append(dict(layer=name, lambda_mm=p["value"] * 1e3, ci_low=p["ci95"][0] * 1e3,
-                        ci_high=p["ci95"][1] * 1e3, holds_to_mm=fj["fit_holds"]["to"] * 1e3,
+                        ci_high=p["ci95"][1] * 1e3,
+                        holds_to_mm=(fj["fit_holds"]["to"] or float("nan")) * 1e3,
+                        points_holding=fj["fit_holds"].get("points", float("nan")),
                         reduced_chi2=fj.get("reduced_chi2", float("nan"))))
     curve = list(csv.DictReader(open(os.path.join(path, "fit_curve.csv"))))
     x = [float(c["x"]) * 1e3 for c in curve]
@@ -58,9 +62,11 @@ for ax in (a, b):
     ax.set_ylabel("$v_\\theta$ [m/s]")
 b.set_yscale("log")
 a.legend(fontsize=7)
-plate = {"": "6 top rings", "one-plate": "one-piece top plate", "with-bottom": "one-piece top plate"}[variant]
+plate = "one-piece top plate" if variant.startswith("one-plate") else "6 top rings"
+if "seed" in variant:
+    plate += ", seed " + variant.split("seed")[1]
 fig.suptitle("bottom-driven annulus (R = 20-35 mm, bottom%s at 10 rad/s, P = 10 kPa, %s, $d_L/d_S$ = 1.5)"
-             % (" and inner cylinder" if variant == "with-bottom" else "", plate), fontsize=9)
+             % (" and inner cylinder" if "with-bottom" in variant else "", plate), fontsize=9)
 fig.tight_layout()
 fig.savefig(os.path.join(here, "profiles%s.png" % suffix), dpi=120)
 with open(os.path.join(here, "results%s.csv" % suffix), "w", newline="") as f:
