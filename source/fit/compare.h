@@ -60,7 +60,8 @@ namespace granulo::fit::compare
 
   /// lambda of thesis Eq. 4.1, v = v_wall exp(-distance/lambda), fitted in
   /// ln v to the points @p used: {"lambda", "ci95", "lambda_over_d",
-  /// "points", "holds_to_distance", "rms_ln_misfit"}, or {"lambda": null,
+  /// "points", "holds_to_distance" (NaN, null in a file, when already the
+  /// first point is off), "holds_points", "rms_ln_misfit"}, or {"lambda": null,
   /// "why"} when it cannot be fitted.
   nlohmann::json band_fit(const std::vector<double> &distance,
                           const std::vector<double> &v,

@@ -96,7 +96,8 @@ namespace granulo::fit::compare
         b = {{"lambda", r.lambda}, {"ci95", {r.ci95_low, r.ci95_high}},
              {"lambda_over_d", r.lambda / grain_diameter},
              {"points", r.n_used}, {"holds_from_distance", r.x_first},
-             {"holds_to_distance", r.x_holds},
+             {"holds_to_distance", r.x_holds}, // NaN (null in the file): holds nowhere
+             {"holds_points", r.n_holds},
              {"rms_ln_misfit", std::sqrt(ss / std::max(n, 1u))}};
       }
     catch (const std::exception &e)
