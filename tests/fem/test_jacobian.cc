@@ -61,6 +61,20 @@ TEST(Jacobian, NonlocalLinearLawMatchesFiniteDifferences)
   EXPECT_LT(fd_mismatch(small_couette()), 1e-6);
 }
 
+// The fluidity equation tested with psi / g (the 2D default): the same
+// Physics code in 1D, so the check covers the 2D rows too.
+TEST(Jacobian, NonlocalPsiOverGRowsMatchFiniteDifferences)
+{
+  for (const auto law : {Rheology::Law::linear, Rheology::Law::jop})
+    {
+      auto p         = small_couette();
+      p.rheology.law = law;
+      p.discretization.fluidity_test_function =
+        DiscretizationParameters::FluidityTestFunction::psi_over_g;
+      EXPECT_LT(fd_mismatch(p), 1e-6);
+    }
+}
+
 TEST(Jacobian, NonlocalJopLawMatchesFiniteDifferences)
 {
   auto p         = small_couette();

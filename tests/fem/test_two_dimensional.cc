@@ -108,6 +108,37 @@ TEST(TwoDimensional, SplitBottomWithTwoRigidRegionsConverges)
     EXPECT_GE(surface[i].omega, surface[i - 1].omega - 1e-12 * Omega);
 }
 
+// The 2D start's two devices (README "How the continuum solver works"):
+// the fluidity rows tested with psi / g and the omega solve in the line
+// search. On the coarse split-bottom cell they cut the Newton iterations
+// from 29 (psi rows, no omega solve, the earlier default) to 19, and the
+// two discretisations agree to their discretisation error.
+TEST(TwoDimensional, PsiOverGRowsAndTheOmegaSolveShortenTheSplitBottomStart)
+{
+  const std::vector<std::string> coarse = {
+    "Material/Grain diameter=0.001", "Discretization/Number of cells=20",
+    "Discretization/Number of cells along z=10", "Geometry/Height=0.02"};
+  auto with = [&](const std::vector<std::string> &extra) {
+    auto overrides = coarse;
+    overrides.insert(overrides.end(), extra.begin(), extra.end());
+    return read_prm("prm/split-bottom.prm", overrides);
+  };
+  SteadySolver<2> plain(with({"Discretization/Fluidity test function=psi",
+                              "Nonlinear solver/Omega solve in line search=false"}));
+  plain.setup();
+  const SolveReport plain_report = plain.solve();
+  ASSERT_TRUE(plain_report.converged) << plain_report.failure_reason;
+  SteadySolver<2> riccati(with({}));
+  riccati.setup();
+  const SolveReport report = riccati.solve();
+  ASSERT_TRUE(report.converged) << report.failure_reason;
+  EXPECT_LE(report.iterations + 8, plain_report.iterations);
+  // psi/g against psi on this 20 x 10 mesh: 4e-4 relative in every torque
+  const auto a = plain.wall_loads(), b = riccati.wall_loads();
+  for (const auto &l : a)
+    EXPECT_NEAR(b.at(l.first) / l.second, 1., 1e-3) << l.first;
+}
+
 TEST(TwoDimensional, SplitBottomMeshIsGradedAwayFromTheSplit)
 {
   // Mesh grading q on the split-bottom cell (R_in = 65, R_s = 85,

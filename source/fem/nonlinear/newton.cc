@@ -56,8 +56,16 @@ namespace granulo::fem::newton
     // With the omega solve, a trial is (ln g - alpha d ln g, omega(ln g)):
     // the omega of the linearisation is wrong by far more than the step
     // where ln g changes by many e-folds (a creeping tail going rigid).
+    // A step that changes ln g by less than 1 keeps the linearisation
+    // good enough (and saves the extra solves).
+    double largest_log_fluidity_step = 0.;
+    for (unsigned int i = 0; i < delta.size(); ++i)
+      if (problem.is_log_fluidity(i))
+        largest_log_fluidity_step =
+          std::max(largest_log_fluidity_step, std::abs(delta[i]));
     const bool project_omega =
-      frozen == Frozen::none && problem.solve_omega_in_line_search();
+      frozen == Frozen::none && problem.solve_omega_in_line_search() &&
+      problem.max_over_processes(largest_log_fluidity_step) > 1.;
     VectorType best_trial;
     for (unsigned int k = 0; k < 12; ++k, alpha *= 0.5)
       {
