@@ -299,10 +299,13 @@ namespace granulo::fem
     else
       // 2D: a rejected prediction does not mean that the step is too long
       // (the stress is not nearly frozen when A changes, as it is in 1D):
-      // Newton is run from the unpredicted state.
+      // Newton is run from the unpredicted state. A stage before the last
+      // only needs to bring the next one into Newton's reach: 1e-2 in 2D
+      // saves 4-7 of its iterations (split-bottom example 24 -> 20, thesis
+      // cell 17 -> 10); 1D keeps 1e-6 (its references and counts).
       report = continuation::solve_nonlocal(nl, sp, params.rheology.A,
                                             params.material.grain_diameter,
-                                            dim == 1);
+                                            dim == 1, dim == 1 ? 1e-6 : 1e-2);
     report.from_shooting        = shot && !fell_back;
     report.shooting_evaluations = evaluations;
     if (report.converged && physics->hit_jop_cap)

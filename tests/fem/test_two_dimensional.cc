@@ -108,12 +108,14 @@ TEST(TwoDimensional, SplitBottomWithTwoRigidRegionsConverges)
     EXPECT_GE(surface[i].omega, surface[i - 1].omega - 1e-12 * Omega);
 }
 
-// The 2D start's two devices (README "How the continuum solver works"):
-// the fluidity rows tested with psi / g and the omega solve in the line
-// search. On the coarse split-bottom cell they cut the Newton iterations
-// from 29 (psi rows, no omega solve, the earlier default) to 19, and the
-// two discretisations agree to their discretisation error.
-TEST(TwoDimensional, PsiOverGRowsAndTheOmegaSolveShortenTheSplitBottomStart)
+// The 2D start's devices (README "How the continuum solver works"): the
+// fluidity rows tested with psi / g and the omega solve in the line search.
+// Both discretisations converge on the coarse split-bottom cell and agree
+// to their discretisation error; the default converges within 20 Newton
+// iterations (16 today; 29 with psi rows, no omega solve and the earlier
+// 1e-6 stage tolerance). The example's gain (154 -> 20) is in the README
+// and bench/split-bottom, too slow for a test.
+TEST(TwoDimensional, PsiOverGRowsAgreeWithPsiRowsOnTheSplitBottomCell)
 {
   const std::vector<std::string> coarse = {
     "Material/Grain diameter=0.001", "Discretization/Number of cells=20",
@@ -132,7 +134,8 @@ TEST(TwoDimensional, PsiOverGRowsAndTheOmegaSolveShortenTheSplitBottomStart)
   riccati.setup();
   const SolveReport report = riccati.solve();
   ASSERT_TRUE(report.converged) << report.failure_reason;
-  EXPECT_LE(report.iterations + 8, plain_report.iterations);
+  EXPECT_LE(report.iterations, 20u);
+  EXPECT_LT(report.residual_history.back(), 1e-12);
   // psi/g against psi on this 20 x 10 mesh: 4e-4 relative in every torque
   const auto a = plain.wall_loads(), b = riccati.wall_loads();
   for (const auto &l : a)

@@ -16,12 +16,14 @@ namespace granulo::fem
     /// inertial number in [1e-3, 3e-3]), with the fluidity predictor at
     /// every stage; a step mainly in A whose prediction raises the residual is
     /// shortened at once if @p shorten_on_rejection; see the .cc. @p solver: tolerance and iteration budget
-    /// of all stages together.
+    /// of all stages together; the stages before the last converge to
+    /// @p stage_tolerance only.
     SolveReport solve_nonlocal(NonlinearProblem                &problem,
                                const NonlinearSolverParameters &solver,
                                double                           A_target,
                                double                           grain_diameter,
-                               bool shorten_on_rejection = true);
+                               bool   shorten_on_rejection = true,
+                               double stage_tolerance      = 1e-6);
 
     /// Local model: continuation in the yield-stress regularisation I_reg
     /// from 1e-2 down to @p target by factors of 10.

@@ -16,7 +16,8 @@ namespace granulo::fem::continuation
                              const NonlinearSolverParameters &solver,
                              const double                     A_target,
                              const double                     grain_diameter,
-                             const bool                       shorten_on_rejection)
+                             const bool                       shorten_on_rejection,
+                             const double                     stage_tolerance)
   {
     // Continuation along a path t in [0, 1] that starts from an easy
     // problem and ends at the requested one, both geometrically in t:
@@ -72,7 +73,7 @@ namespace granulo::fem::continuation
         const double A_before     = problem.amplitude();
         const double speed_before = problem.speed_factor();
         const bool   final        = t_next >= 1.;
-        const double tolerance = final ? solver.tolerance : 1e-6;
+        const double tolerance = final ? solver.tolerance : stage_tolerance;
         // The step in A first, at the old speeds, with the fluidity
         // predicted for it (predict_fluidity: mu frozen, which is right at
         // the speeds mu was computed for); then the speeds, with the
