@@ -51,6 +51,8 @@ nice -n 15 /usr/bin/time -v -o "$data/time.txt" "$granulo" dem "$root/prm/dem-th
   --set "Output/Snapshot interval=0" --set "Checkpoint/Interval=0" \
   --set "Integration/Threads=1" --set "Output/Directory=output/dem$suffix" "${extra[@]}"
 uptime >> "$data/load.txt"
+# the record names the repository's files relative to it (no machine's path)
+sed -i "s|$root/||g" "$data/time.txt"
 cp "output/dem$suffix/profile.csv" "$data/profile.csv"
 cp "output/dem$suffix/summary.json" "$data/summary.json"
 /usr/bin/python3 layers.py "$data/profile.csv" "$data"
