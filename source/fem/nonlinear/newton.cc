@@ -31,17 +31,19 @@ namespace granulo::fem::newton
     VectorType delta(solution.size());
     if (!problem.solve_linearised(frozen, residual, delta))
       return -1.;
+    // largest corrections of omega and of ln g, over all processes
+    double d[2] = {0., 0.};
+    for (unsigned int i = 0; i < delta.size(); ++i)
+      {
+        const bool h = problem.is_log_fluidity(i);
+        d[h] = std::max(d[h], std::abs(delta[i]));
+      }
+    const double largest_log_fluidity_step = problem.max_over_processes(d[1]);
     if (diagnostics)
       {
-        double d[2] = {0., 0.};
-        for (unsigned int i = 0; i < delta.size(); ++i)
-          {
-            const bool h = problem.is_log_fluidity(i);
-            d[h] = std::max(d[h], std::abs(delta[i]));
-          }
         diagnostics->omega_correction =
           problem.max_over_processes(d[0]) / problem.velocity_scale();
-        diagnostics->log_fluidity_correction = problem.max_over_processes(d[1]);
+        diagnostics->log_fluidity_correction = largest_log_fluidity_step;
       }
 
     const double merit0 = problem.merit(residual);
@@ -58,14 +60,9 @@ namespace granulo::fem::newton
     // where ln g changes by many e-folds (a creeping tail going rigid).
     // A step that changes ln g by less than 1 keeps the linearisation
     // good enough (and saves the extra solves).
-    double largest_log_fluidity_step = 0.;
-    for (unsigned int i = 0; i < delta.size(); ++i)
-      if (problem.is_log_fluidity(i))
-        largest_log_fluidity_step =
-          std::max(largest_log_fluidity_step, std::abs(delta[i]));
-    const bool project_omega =
-      frozen == Frozen::none && problem.solve_omega_in_line_search() &&
-      problem.max_over_processes(largest_log_fluidity_step) > 1.;
+    const bool project_omega = frozen == Frozen::none &&
+                               problem.solve_omega_in_line_search() &&
+                               largest_log_fluidity_step > 1.;
     VectorType best_trial;
     for (unsigned int k = 0; k < 12; ++k, alpha *= 0.5)
       {
