@@ -74,11 +74,17 @@ namespace granulo::fem
       }
     update_constraints.close();
 
+    // The frozen component of a Picard half-step, predictor or omega solve:
+    // every dof of it is constrained to a zero update. Merged into an open
+    // object, not copied: a copy of a closed AffineConstraints is closed,
+    // and its close() after add_line would then neither sort the lines nor
+    // resolve the hanging nodes' chains to their now constrained masters
+    // (the omega solve left an omega residual of ~1e-4 on adaptive meshes).
     frozen_constraints.clear();
     frozen_constraints.resize(n_components);
     for (unsigned int c = 0; c < n_components; ++c)
       {
-        frozen_constraints[c].copy_from(update_constraints);
+        frozen_constraints[c].merge(update_constraints);
         const IndexSet frozen = DoFTools::extract_dofs(
           dof_handler, fe.component_mask(FEValuesExtractors::Scalar(c)));
         for (const auto i : frozen)

@@ -3,6 +3,9 @@
 // each refined mesh starts Newton close to convergence, and the adaptive
 // mesh reaches the torque of a fine uniform mesh with fewer unknowns.
 
+#include <granulo/fem/discrete_problem.h>
+#include <granulo/fem/physics.h>
+#include <granulo/fem/scene.h>
 #include <granulo/fem/steady_solver.h>
 
 #include "read_problem_parameters.h"
@@ -10,6 +13,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <memory>
 
 using namespace granulo::fem;
 using granulo::fem::testing::read_prm;
@@ -81,4 +85,44 @@ TEST(MeshRefinement, ReachesTheTorqueOfAFineUniformMeshWithFewerUnknowns)
                           "Mesh refinement/Refinement cycles=2"});
   EXPECT_NEAR(r.torques.at("bottom"), 12.619552, 1e-4 * 12.619552);
   EXPECT_LT(r.n_dofs, 19602u / 3);
+}
+
+// Regression: the omega equation is linear in omega at fixed ln g, so one
+// solve with ln g frozen must leave no omega residual, also where hanging
+// nodes are. The frozen-ln g constraints were a copy of the closed update
+// constraints with lines added after it, which close() then left unsorted
+// and with the hanging nodes' chains to their (now constrained) masters
+// unresolved: that solve left an omega residual of ~1e-4 and Newton with
+// the omega solve in its line search converged only linearly.
+TEST(MeshRefinement, OmegaSolveAtFixedFluidityHasNoResidualWithHangingNodes)
+{
+  auto p = read_prm("prm/thesis-cell.prm",
+                    {"Discretization/Number of cells=12",
+                     "Discretization/Number of cells along z=6",
+                     "Mesh refinement/Type=adaptive"});
+  p.solver.verbose   = false;
+  const auto  scene  = make_scene<2>(p);
+  Physics<2>  physics(p);
+  DiscreteProblem<2> problem(p, physics, *scene);
+  problem.setup();
+  // refine the cells next to the bottom's inner corner: hanging nodes
+  for (const auto &cell : problem.mesh().active_cell_iterators())
+    if (cell->center()[0] < 0.075 && cell->center()[1] < 0.01)
+      cell->set_refine_flag();
+  problem.refine_marked_cells();
+  problem.set_initial_guess();
+  auto &u = problem.solution();
+  // a fluidity field that is not uniform
+  for (unsigned int i = 0; i < u.size(); ++i)
+    if (problem.is_log_fluidity(i))
+      u[i] += std::sin(0.37 * i);
+  NonlinearProblem::VectorType R(u.size()), delta(u.size());
+  problem.assemble_jacobian(u, Frozen::log_fluidity, R);
+  const double before = problem.residual_norms_by_field(R, u).first;
+  ASSERT_TRUE(problem.solve_linearised(Frozen::log_fluidity, R, delta));
+  u -= delta;
+  problem.assemble_jacobian(u, Frozen::none, R);
+  const auto after = problem.residual_norms_by_field(R, u);
+  EXPECT_GT(before, 1e-3);
+  EXPECT_LT(after.first, 1e-9) << "omega residual after the omega solve";
 }

@@ -96,11 +96,7 @@ namespace granulo::fem
     bool line_search() const override { return params.solver.line_search; }
     bool solve_omega_in_line_search() const override
     {
-      // (not with hanging nodes: there the omega solve at fixed ln g
-      // leaves an omega residual of ~1e-4 on the thesis cell, and Newton
-      // then converges linearly; not understood yet)
-      return nonlocal() && params.solver.solves_omega_in_line_search(dim) &&
-             hanging_node_constraints.n_constraints() == 0;
+      return nonlocal() && params.solver.solves_omega_in_line_search(dim);
     }
 
     void reset_linear_solves() { n_linear_solves = 0; }
