@@ -2,9 +2,10 @@
 """OpenMP wait policy and concurrent runs on a shared machine.
 
 1. The chute scene (bench/dem/chute.prm) on 2 threads, alone and as two
-   runs at once, with granulo's default (OMP_WAIT_POLICY=passive, set by
-   granulo itself) and with libgomp's default (spin 300,000 times before
-   sleeping: GOMP_SPINCOUNT=300000).
+   runs at once, with granulo's default (GOMP_SPINCOUNT=1000, set by
+   granulo itself), sleeping at once (OMP_WAIT_POLICY=passive) and
+   libgomp's default (spin 300,000 times before sleeping:
+   GOMP_SPINCOUNT=300000).
 2. A mu(I) sweep of --points points of prm/dem-simple-shear.prm, run one
    after the other on 2 threads each, and as concurrent one-thread
    processes (tools/dem_sweep.py --jobs 2 --threads 1).
@@ -40,6 +41,8 @@ def chute_runs(n_at_once, policy):
     env.pop("GOMP_SPINCOUNT", None)
     if policy == "spin":
         env["GOMP_SPINCOUNT"] = "300000"
+    elif policy == "passive":
+        env["OMP_WAIT_POLICY"] = "passive"
     procs = []
     for k in range(n_at_once):
         out = os.path.join(work, "chute-%d" % k)
@@ -58,12 +61,12 @@ def chute_runs(n_at_once, policy):
 print("load before: %s" % open("/proc/loadavg").read().split()[:3])
 print("| runs at once (2 threads each) | wait policy | particle-steps/s of each run |")
 print("|---|---|---|")
+labels = {"default": "granulo default (spin 1000)", "passive": "passive (sleep at once)",
+          "spin": "libgomp default (spin 300,000)"}
 for n in (1, 2):
-    for policy in ("passive", "spin"):
+    for policy in ("default", "passive", "spin"):
         r = chute_runs(n, policy)
-        print("| %d | %s | %s |" % (n, "passive (granulo default)" if policy == "passive" else
-                                    "libgomp default (spin 300,000)", ", ".join("%.3g" % x for x in r)),
-              flush=True)
+        print("| %d | %s | %s |" % (n, labels[policy], ", ".join("%.3g" % x for x in r)), flush=True)
 
 inertial = ",".join("%g" % (0.02 * 2.5**k) for k in range(args.points))
 common = ["--vary", "Simple shear/Inertial number=" + inertial,
@@ -74,6 +77,7 @@ print()
 print("| mu(I) sweep, %d points x %d steps | wall [s] |" % (args.points, args.sweep_steps))
 print("|---|---|")
 for label, jobs, threads in (("one after the other, 2 threads each", 1, 2),
+                             ("one after the other, Threads = 0 (automatic)", 1, 0),
                              ("2 concurrent one-thread processes", 2, 1)):
     out = os.path.join(work, "sweep-%d" % jobs)
     t0 = time.time()

@@ -31,22 +31,28 @@
 
 namespace
 {
-  /// OpenMP threads wait passively (sleep in the kernel) at barriers
-  /// unless the user chose otherwise. With libgomp's default (spin about
-  /// 300,000 times first) a run whose cores are shared with another
-  /// process loses most of its time to threads spinning for a descheduled
-  /// one: two 2-thread runs on 2 cores each ran ~10x slower than alone.
-  /// libgomp reads its environment when it is loaded, before main() (and
-  /// glibc resets the environment after .preinit_array functions), so the
-  /// process starts itself again with the policy set (about 2 ms). Returns
-  /// only if the policy is already chosen or the restart failed.
+  /// OpenMP threads spin briefly at barriers, then sleep in the kernel
+  /// (GOMP_SPINCOUNT=1000), unless the user chose otherwise. With
+  /// libgomp's default (spin about 300,000 times first) a run whose cores
+  /// are shared with another process loses most of its time to threads
+  /// spinning for a descheduled one: two 2-thread chute runs on 2 cores
+  /// each ran ~10x slower than alone. Sleeping at once (passive) costs a
+  /// kernel wake-up at each of a step's ~8 parallel regions, which on
+  /// this VM made a lone 2-thread run 1.5x (chute, 32,000 spheres) to 5x
+  /// (2,000 spheres) slower than spinning. A spin of 1000 keeps the lone
+  /// speed and most of the passive policy's speed under a busy neighbour
+  /// (bench/dem/README.md, "Wait policy"). libgomp reads its environment
+  /// when it is loaded, before main() (and glibc resets the environment
+  /// after .preinit_array functions), so the process starts itself again
+  /// with the policy set (about 2 ms). Returns only if the policy is
+  /// already chosen or the restart failed.
   void choose_openmp_wait_policy(char **argv)
   {
     if (std::getenv("OMP_WAIT_POLICY") || std::getenv("GOMP_SPINCOUNT"))
       return;
-    ::setenv("OMP_WAIT_POLICY", "passive", 1);
+    ::setenv("GOMP_SPINCOUNT", "1000", 1);
     ::execv("/proc/self/exe", argv);
-    ::unsetenv("OMP_WAIT_POLICY"); // could not restart: libgomp keeps its default
+    ::unsetenv("GOMP_SPINCOUNT"); // could not restart: libgomp keeps its default
   }
 
   /// Replace this process by the granulo-fem helper (same arguments),

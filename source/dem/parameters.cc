@@ -99,7 +99,8 @@ namespace granulo::dem
                       "of the measured run start; nothing is averaged during it (the time series "
                       "records it). Scenes without an imposed shear have no preparation.");
     prm.declare_entry("Threads", "0", Integer(0),
-                      "OpenMP threads (0: OMP_NUM_THREADS or all cores). Results do not "
+                      "OpenMP threads (0: OMP_NUM_THREADS if set, else one per 2,000 particles "
+                      "and at most one per core). Results do not "
                       "depend on it.");
     prm.leave_subsection();
 

@@ -11,7 +11,9 @@
 #include <boost/crc.hpp>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <chrono>
+#include <cstdlib>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -373,6 +375,17 @@ namespace granulo::dem
                              "' exists and is not a granulo DEM checkpoint; choose another name");
   }
 
+  static int automatic_thread_count(const std::size_t n_particles)
+  {
+    // A step has about eight parallel regions; below ~2,000 particles per
+    // thread their fork and join costs more than the second thread saves
+    // (prm/dem-simple-shear.prm, 2,000 spheres: 2.8e7 particle-steps/s on
+    // one thread, 2.05e7 on two; 4,000 spheres: 2.76e7 and 4.13e7;
+    // bench/dem/README.md).
+    const std::size_t by_size = std::max<std::size_t>(1, n_particles / 2000);
+    return static_cast<int>(std::min<std::size_t>(by_size, static_cast<std::size_t>(omp_get_max_threads())));
+  }
+
   bool run_dem(const RunParameters &prm, const core::StagedOutputDirectory &out,
                std::ostream &log)
   {
@@ -387,6 +400,8 @@ namespace granulo::dem
     const auto wall_start = std::chrono::steady_clock::now();
     Scene      s          = build_scene(prm);
     auto      &sim        = s.sim;
+    if (prm.threads == 0 && !std::getenv("OMP_NUM_THREADS"))
+      omp_set_num_threads(automatic_thread_count(sim.particles.size()));
 
     // Preparation: the first steps shear the packing at the target stress
     // for Preparation strain (nominal strain of the freshly built scene)
