@@ -59,6 +59,7 @@ def uniform_cycles(n_r, n_z, cycles, budget=80000):
     return adaptive(n_r, n_z, cycles, fraction=1.0, coarsening=0.0, budget=budget)
 
 
+GRADED = ["--set", "Discretization/Mesh grading=5", "--set", "Discretization/Mesh grading along z=3"]
 DISTRIBUTED = ["--set", "Parallel/Distributed mesh=always"]
 GMRES_ILU = DISTRIBUTED + ["--set", "Parallel/Linear solver=gmres",
                            "--set", "Parallel/Preconditioner=ilu"]
@@ -66,15 +67,23 @@ GMRES_AMG = DISTRIBUTED + ["--set", "Parallel/Linear solver=gmres",
                            "--set", "Parallel/Preconditioner=amg"]
 
 # name: (--set list, MPI ranks or 0 for a plain serial run)
+# Every sequence starts at the bundled 40 x 30 mesh (20 x 15 stalls: README
+# hard cases); the reference is that mesh refined uniformly three times
+# (320 x 240 cells), each mesh started from the one before.
 CASES = {}
-for n_r, n_z in ((20, 15), (40, 30), (80, 60)):
+for n_r, n_z in ((40, 30), (80, 60)):
     CASES["fixed-%dx%d" % (n_r, n_z)] = (fixed(n_r, n_z), 0)
-for c in range(0, 4):
-    CASES["uniform-20x15-c%d" % c] = (uniform_cycles(20, 15, c), 0)
+CASES["graded-60x30"] = (fixed(60, 30) + GRADED, 0)
+for c in range(1, 3):
+    CASES["uniform-40x30-c%d" % c] = (uniform_cycles(40, 30, c), 0)
 for c in range(1, 7):
-    CASES["adaptive-20x15-c%d" % c] = (adaptive(20, 15, c), 0)
-REFERENCE = "uniform-20x15-c4"
-CASES[REFERENCE] = (uniform_cycles(20, 15, 4), 0)
+    CASES["adaptive-40x30-c%d" % c] = (adaptive(40, 30, c), 0)
+REFERENCE = "uniform-40x30-c3"
+CASES[REFERENCE] = (uniform_cycles(40, 30, 3, budget=200000), 0)
+# the bundled set-up on 2 ranks, direct (MUMPS) and iterative
+CASES["fixed-40x30-np2-mumps"] = (fixed(40, 30), 2)
+CASES["fixed-40x30-np2-gmres-amg"] = (fixed(40, 30) + GMRES_AMG, 2)
+CASES["fixed-40x30-np1-gmres-amg"] = (fixed(40, 30) + GMRES_AMG, 1)
 
 
 def read_profile(path):
@@ -93,8 +102,16 @@ def run(granulo, name, sets, ranks, extra):
     print(" ".join(cmd), flush=True)
     load = open("/proc/loadavg").read().split()[:3]
     t0 = time.time()
-    subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
+    done = subprocess.run(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
     wall = time.time() - t0
+    if done.returncode != 0:
+        # a failed run is a row of the table too
+        message = [l for l in done.stderr.splitlines() if l.startswith("granulo")]
+        print(message[0] if message else done.stderr[-500:], flush=True)
+        return {"case": name, "ranks": ranks or 1, "n_dofs": "", "n_cells": "",
+                "newton_iterations": "failed (exit %d)" % done.returncode,
+                "iterations_per_mesh": "", "solve_s": "", "process_s": round(wall, 2),
+                "load_average": " ".join(load), "sets": " ".join(sets + extra)}
     with open(os.path.join(out, "summary.json")) as f:
         s = json.load(f)
     os.makedirs(os.path.join(here, "data"), exist_ok=True)
@@ -115,6 +132,10 @@ def table():
     print("| case | ranks | unknowns | Newton its (per mesh) | solve [s] | process [s] | load | max error / Omega |")
     print("|---|---|---|---|---|---|---|---|")
     for row in runs:
+        if row["newton_iterations"].startswith("failed"):
+            print("| %s | %s | | %s | | %s | %s | |" % (row["case"], row["ranks"], row["newton_iterations"],
+                                                     row["process_s"], row["load_average"]))
+            continue
         r, w = read_profile(os.path.join(here, "data", row["case"] + ".csv"))
         err = np.max(np.abs(w - np.interp(r, *ref))) / Omega
         row["max_error_over_Omega"] = "%.2g" % err
