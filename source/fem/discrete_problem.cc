@@ -152,12 +152,19 @@ namespace granulo::fem
   {
     SolutionTransfer<dim, VectorType> transfer(dof_handler);
     triangulation.prepare_coarsening_and_refinement();
-    // omega with its lift: the new mesh's lift starts at 0 and is re-chosen
-    const VectorType old = relative_solution();
+    // the unknown and its lift apart (adopt_transferred_iterate)
+    std::vector<VectorType> old = {current};
+    if (this->use_rigid_lift)
+      old.push_back(this->lift);
     transfer.prepare_for_coarsening_and_refinement(old);
     triangulation.execute_coarsening_and_refinement();
     setup_dofs();
-    transfer.interpolate(old, current);
+    std::vector<VectorType> fresh(old.size(), VectorType(dof_handler.n_dofs()));
+    transfer.interpolate(old, fresh);
+    if (this->use_rigid_lift)
+      this->adopt_transferred_iterate(fresh[0], fresh[1]);
+    else
+      current = fresh[0];
     apply_boundary_values(current);
     recentre();
   }

@@ -310,6 +310,41 @@ namespace granulo::fem
   }
 
   template <int dim>
+  void DiscreteProblemBase<dim>::adopt_transferred_iterate(
+    const VectorType &unknown,
+    const VectorType &transferred_lift)
+  {
+    double speed_scale = 0.;
+    for (const double v : rigid_speeds)
+      speed_scale = std::max(speed_scale, std::abs(velocity_factor * v));
+    // an interpolated constant differs from it by a few round-offs
+    const double snap = 1e-12 * std::max(speed_scale, 1e-300);
+    VectorType   exact_lift(current.size());
+    for (unsigned int i = 0; i < current.size(); ++i)
+      {
+        exact_lift[i]                = transferred_lift[i];
+        lift_index[i]                = 0;
+        if (is_log_fluidity(i))
+          continue;
+        double distance = std::numeric_limits<double>::infinity();
+        for (unsigned int k = 0; k < rigid_speeds.size(); ++k)
+          {
+            const double L = velocity_factor * rigid_speeds[k];
+            const double d = std::abs(transferred_lift[i] - L);
+            if (d < distance)
+              distance = d, lift_index[i] = k;
+          }
+        if (distance <= snap)
+          exact_lift[i] = velocity_factor * rigid_speeds[lift_index[i]];
+      }
+    update_lift();
+    // the difference of two lifts first (exactly 0 where the lift is kept)
+    for (unsigned int i = 0; i < current.size(); ++i)
+      current[i] = is_log_fluidity(i) ? unknown[i] :
+                                        (exact_lift[i] - lift[i]) + unknown[i];
+  }
+
+  template <int dim>
   void DiscreteProblemBase<dim>::recentre()
   {
     if (!use_rigid_lift || rigid_speeds.size() < 2)

@@ -388,15 +388,28 @@ namespace granulo::fem
   {
     parallel::distributed::SolutionTransfer<dim, DistributedVector> transfer(
       dof_handler);
-    // omega with its lift: the new mesh's lift starts at 0 and is re-chosen
-    const DistributedVector old = ghosted_solution();
+    // the unknown and its lift apart (adopt_transferred_iterate)
+    const DistributedVector old_unknown = ghosted_iterate();
+    std::vector<const DistributedVector *> old = {&old_unknown};
+    if (this->use_rigid_lift)
+      old.push_back(&ghosted_lift);
     triangulation.prepare_coarsening_and_refinement();
     transfer.prepare_for_coarsening_and_refinement(old);
     triangulation.execute_coarsening_and_refinement();
     setup_dofs();
-    DistributedVector fresh(locally_owned, mpi_communicator);
-    transfer.interpolate(fresh);
-    to_local(fresh, current);
+    std::vector<DistributedVector> fresh(
+      old.size(), DistributedVector(locally_owned, mpi_communicator));
+    std::vector<DistributedVector *> out;
+    for (auto &v : fresh)
+      out.push_back(&v);
+    transfer.interpolate(out);
+    to_local(fresh[0], current);
+    if (this->use_rigid_lift)
+      {
+        VectorType transferred_lift(current.size()), unknown = current;
+        to_local(fresh[1], transferred_lift);
+        this->adopt_transferred_iterate(unknown, transferred_lift);
+      }
     this->apply_boundary_values(current);
     this->recentre();
   }

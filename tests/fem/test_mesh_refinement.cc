@@ -126,3 +126,25 @@ TEST(MeshRefinement, OmegaSolveAtFixedFluidityHasNoResidualWithHangingNodes)
   EXPECT_GT(before, 1e-3);
   EXPECT_LT(after.first, 1e-9) << "omega residual after the omega solve";
 }
+
+// Regression: on the split-bottom example the grains next to the outer
+// cylinder and ring turn with them, creeping (ln g ~ -30): their velocity
+// differences are ~1e-16 rad/s on top of the walls' 0.16 rad/s. The
+// solution was carried to the refined mesh as omega (lift + unknown), which
+// rounded those differences to the wall speed's last digits: the ln g
+// residual on the refined mesh was 54, Newton from it failed at once, and
+// the configured start from the initial guess took 80 iterations there.
+// Carried as unknown and lift apart, Newton needs 6.
+TEST(MeshRefinement, CreepingRegionTurningWithAWallSurvivesTheTransfer)
+{
+  auto p = read_prm("prm/split-bottom.prm", {"Mesh refinement/Type=adaptive",
+                                             "Mesh refinement/Refinement cycles=1"});
+  p.solver.verbose = false;
+  SteadySolver<2> solver(p);
+  solver.setup();
+  const SolveReport r = solver.solve();
+  ASSERT_TRUE(r.converged) << r.failure_reason;
+  ASSERT_EQ(r.mesh_cycles.size(), 2u);
+  EXPECT_TRUE(r.mesh_cycles[1].from_previous_mesh);
+  EXPECT_LE(r.mesh_cycles[1].iterations, 8u);
+}

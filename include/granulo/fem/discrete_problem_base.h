@@ -219,6 +219,15 @@ namespace granulo::fem
     /// lift = speed factor x rigid_speeds[lift_index] on the omega dofs,
     /// hanging nodes following their masters.
     void update_lift();
+    /// After a mesh change: the iterate from the unknown and the lift of
+    /// the old mesh, each interpolated to the new one (owned entries).
+    /// Where the interpolated lift is one of the rigid speeds (every old
+    /// dof around had that lift) the unknown is kept as it is, so that the
+    /// small velocity differences of a region turning with a wall survive
+    /// the transfer; transferring omega itself (lift + unknown) rounds them
+    /// to the wall speed's last digits.
+    void adopt_transferred_iterate(const VectorType &unknown,
+                                   const VectorType &transferred_lift);
 
   private:
     /// 2D initial guess: omega of a fluid of viscosity P/g at uniform g,
