@@ -78,6 +78,10 @@ for c in range(1, 3):
     CASES["uniform-40x30-c%d" % c] = (uniform_cycles(40, 30, c), 0)
 for c in range(1, 7):
     CASES["adaptive-40x30-c%d" % c] = (adaptive(40, 30, c), 0)
+for w in (0.0, 0.1):
+    for c in range(2, 6):
+        CASES["adaptive-w%g-40x30-c%d" % (w, c)] = (adaptive(40, 30, c, weight=w), 0)
+CASES["graded-60x30-c1"] = (uniform_cycles(60, 30, 1) + GRADED, 0)
 REFERENCE = "uniform-40x30-c3"
 CASES[REFERENCE] = (uniform_cycles(40, 30, 3, budget=200000), 0)
 # the bundled set-up on 2 ranks, direct (MUMPS) and iterative

@@ -16,6 +16,9 @@ add_test(NAME cli.write_faults
 add_test(NAME cli.example_thesis_cell
          COMMAND $<TARGET_FILE:granulo> solve ${PROJECT_SOURCE_DIR}/prm/thesis-cell.prm
                  --set Output/Directory=${CMAKE_CURRENT_BINARY_DIR}/thesis-cell)
+add_test(NAME cli.example_split_bottom
+         COMMAND $<TARGET_FILE:granulo> solve ${PROJECT_SOURCE_DIR}/prm/split-bottom.prm
+                 --set Output/Directory=${CMAKE_CURRENT_BINARY_DIR}/split-bottom)
 add_test(NAME cli.example_annulus_2d
          COMMAND $<TARGET_FILE:granulo> solve ${PROJECT_SOURCE_DIR}/prm/annulus-2d.prm
                  --set Output/Directory=${CMAKE_CURRENT_BINARY_DIR}/annulus-2d)

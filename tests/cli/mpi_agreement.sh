@@ -24,7 +24,8 @@ if [ "$case" = split-bottom ]; then
   common=(--set "Discretization/Number of cells=20"
           --set "Discretization/Number of cells along z=10"
           --set "Geometry/Height=0.02"
-          --set "Material/Grain diameter=0.001")
+          --set "Material/Grain diameter=0.001"
+          --set "Mesh refinement/Type=fixed")
 else
   prm=$src/prm/thesis-cell.prm
   profile=profile_mid_height.csv

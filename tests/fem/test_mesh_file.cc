@@ -72,7 +72,8 @@ namespace
   }
 
   const std::vector<std::string> coarse = {"Discretization/Number of cells=16",
-                                           "Discretization/Number of cells along z=8"};
+                                           "Discretization/Number of cells along z=8",
+                                           "Mesh refinement/Type=fixed"};
 } // namespace
 
 TEST(MeshFile, ExtentAndWallsComeFromTheMesh)

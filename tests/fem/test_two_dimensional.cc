@@ -81,7 +81,7 @@ TEST(TwoDimensional, SplitBottomWithTwoRigidRegionsConverges)
                     {"Material/Grain diameter=0.001",
                      "Discretization/Number of cells=20",
                      "Discretization/Number of cells along z=10",
-                     "Geometry/Height=0.02"});
+                     "Geometry/Height=0.02", "Mesh refinement/Type=fixed"});
   SteadySolver<2> solver(p);
   solver.setup();
   const SolveReport report = solver.solve();
@@ -119,7 +119,8 @@ TEST(TwoDimensional, PsiOverGRowsAgreeWithPsiRowsOnTheSplitBottomCell)
 {
   const std::vector<std::string> coarse = {
     "Material/Grain diameter=0.001", "Discretization/Number of cells=20",
-    "Discretization/Number of cells along z=10", "Geometry/Height=0.02"};
+    "Discretization/Number of cells along z=10", "Geometry/Height=0.02",
+    "Mesh refinement/Type=fixed"};
   auto with = [&](const std::vector<std::string> &extra) {
     auto overrides = coarse;
     overrides.insert(overrides.end(), extra.begin(), extra.end());

@@ -30,7 +30,8 @@ namespace
     return fem::testing::read_prm("prm/split-bottom.prm",
                                   {"Material/Grain diameter=0.001", "Geometry/Height=0.02",
                                    "Discretization/Number of cells=20",
-                                   "Discretization/Number of cells along z=10"});
+                                   "Discretization/Number of cells along z=10",
+                                   "Mesh refinement/Type=fixed"});
   }
 
   std::string temp_file(const std::string &name)
