@@ -82,6 +82,10 @@ for w in (0.0, 0.1):
     for c in range(2, 6):
         CASES["adaptive-w%g-40x30-c%d" % (w, c)] = (adaptive(40, 30, c, weight=w), 0)
 CASES["graded-60x30-c1"] = (uniform_cycles(60, 30, 1) + GRADED, 0)
+# the bundled set-up (two adaptive cycles from 40 x 30, omega indicator)
+CASES["bundled"] = ([], 0)
+CASES["bundled-np2-mumps"] = ([], 2)
+CASES["bundled-np2-gmres-amg"] = (GMRES_AMG, 2)
 REFERENCE = "uniform-40x30-c3"
 CASES[REFERENCE] = (uniform_cycles(40, 30, 3, budget=200000), 0)
 # the bundled set-up on 2 ranks, direct (MUMPS) and iterative
