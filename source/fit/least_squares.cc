@@ -33,13 +33,27 @@ namespace granulo::fit
       }
 
       /// false if the model failed at x (fvec is then a bad value).
-      bool evaluate(const InputType &x, ValueType &fvec)
+      /// @p purpose: why the optimiser asked (EvaluationRecord::purpose).
+      bool evaluate(const InputType &x, ValueType &fvec, const std::string &purpose)
       {
         ++evaluations;
         std::vector<double> r(problem.n_residuals);
-        const bool          ok = problem.residuals(natural(x), r);
+        const auto          p  = natural(x);
+        const bool          ok = problem.residuals(p, r) && all_finite(r);
+        if (problem.on_evaluation)
+          {
+            EvaluationRecord e;
+            e.number  = evaluations;
+            e.purpose = purpose;
+            e.values  = p;
+            e.ok      = ok;
+            if (ok)
+              for (const double v : r)
+                e.misfit += v * v;
+            problem.on_evaluation(e);
+          }
         fvec.resize(problem.n_residuals);
-        if (!ok || !all_finite(r))
+        if (!ok)
           {
             // A failed evaluation looks like a step that made things much
             // worse, so LM shortens it.
@@ -58,7 +72,7 @@ namespace granulo::fit
       {
         if (evaluations >= problem.max_evaluations)
           return -1;
-        evaluate(x, fvec);
+        evaluate(x, fvec, evaluations == 0 ? "start" : "step");
         return 0;
       }
 
@@ -67,14 +81,14 @@ namespace granulo::fit
         if (evaluations + x.size() + 1 > problem.max_evaluations)
           return -1;
         ValueType f0, f1;
-        evaluate(x, f0);
+        evaluate(x, f0, "Jacobian");
         fjac.resize(problem.n_residuals, x.size());
         for (Eigen::Index k = 0; k < x.size(); ++k)
           {
             InputType    xk = x;
             const double h  = problem.difference_step * std::max(1., std::abs(x[k]));
             xk[k] += h;
-            evaluate(xk, f1);
+            evaluate(xk, f1, "Jacobian column " + std::to_string(k + 1));
             fjac.col(k) = (f1 - f0) / h;
           }
         return x.size() + 1;
@@ -134,6 +148,19 @@ namespace granulo::fit
       x[k] = problem.log_scale[k] ? std::log(problem.start[k]) : problem.start[k];
 
     Eigen::LevenbergMarquardt<Functor> lm(functor);
+    if (problem.initial_step_bound > 0)
+      {
+        // MINPACK's first trust radius is factor |D x0|: D in natural units
+        // (1 per e-fold, 1 per |start|), and the factor that makes it the
+        // bound
+        lm.setExternalScaling(true);
+        lm.diag().resize(n);
+        for (unsigned int k = 0; k < n; ++k)
+          lm.diag()[k] = problem.log_scale[k] ? 1. : 1. / std::max(std::abs(problem.start[k]), 1e-12);
+        const double scaled_start = lm.diag().cwiseProduct(x).stableNorm();
+        lm.setFactor(scaled_start > 0 ? problem.initial_step_bound / scaled_start :
+                                        problem.initial_step_bound);
+      }
     lm.setMaxfev(problem.max_evaluations);
     lm.setXtol(1e-6);
     lm.setFtol(1e-8);
@@ -157,6 +184,7 @@ namespace granulo::fit
         // the optimum is evaluated last, so that a caller's model state
         // (e.g. a forward solver) is that of the optimum afterwards
         Functor                         final_functor(problem);
+        final_functor.evaluations = functor.evaluations; // the numbering goes on
         std::vector<Functor::ValueType> shifted(n);
         std::vector<double>             steps(n);
         for (unsigned int k = 0; ok && k < n; ++k)
@@ -164,17 +192,17 @@ namespace granulo::fit
             Eigen::VectorXd xk = x;
             steps[k]           = problem.difference_step * std::max(1., std::abs(x[k]));
             xk[k] += steps[k];
-            ok = final_functor.evaluate(xk, shifted[k]);
+            ok = final_functor.evaluate(xk, shifted[k], "optimum column " + std::to_string(k + 1));
           }
         {
           Functor::ValueType f0;
-          ok = ok && final_functor.evaluate(x, f0);
+          ok = ok && final_functor.evaluate(x, f0, "optimum");
           f  = f0;
         }
         J.resize(problem.n_residuals, n);
         for (unsigned int k = 0; ok && k < n; ++k)
           J.col(k) = (shifted[k] - f) / steps[k];
-        functor.evaluations += final_functor.evaluations;
+        functor.evaluations = final_functor.evaluations;
         if (!ok)
           {
             result.converged = false;

@@ -189,11 +189,23 @@ namespace granulo::fit
             return false;
         return true;
       };
+      // the last forward solve, for the progress log
+      struct LastSolve
+      {
+        bool        solved = false; ///< a forward solve was run
+        bool        warm_tried = false, warm = false, converged = false;
+        unsigned    iterations = 0;
+        double      wall_time_s = 0;
+        std::string note; ///< why not solved, or why it failed
+      } last;
       auto forward = [&](const std::vector<double> &p) {
         ++forward_solves;
         const bool warm = fit.warm_start && have_solution && near_best(p);
         if (warm)
           solver.solution_vector() = best_solution;
+        last            = LastSolve();
+        last.solved     = true;
+        last.warm_tried = warm;
         const fem::SolveReport report =
           solver.resolve(with_values(p),
                          warm ? fem::SteadySolver<dim>::Start::current_solution :
@@ -202,6 +214,12 @@ namespace granulo::fit
         warm_starts += report.warm_start;
         newton_iterations += report.iterations;
         solve_time += report.wall_time_s;
+        last.warm        = report.warm_start;
+        last.converged   = report.converged;
+        last.iterations  = report.iterations;
+        last.wall_time_s = report.wall_time_s;
+        if (!report.converged)
+          last.note = report.failure_reason;
         return report.converged;
       };
 
@@ -216,20 +234,32 @@ namespace granulo::fit
         }
       problem.n_residuals     = fitted.size();
       problem.max_evaluations = fit.max_forward_solves;
+      // The first step at most one e-fold of A (or |start| of a linear
+      // parameter): MINPACK's own first trust radius let the Gauss-Newton
+      // step of the 2D thesis cell go from A = 0.48 to the bound 1e-3 (a
+      // failed forward solve of 200 Newton iterations, 83 s) before
+      // shortening it.
+      problem.initial_step_bound = 1.;
       // the parameters of the solver's current solution (empty: failed)
       std::vector<double> solved_values;
       problem.residuals = [&](const std::vector<double> &p, std::vector<double> &r) {
         solved_values.clear();
+        last = LastSolve();
         const auto rh = with_values(p);
         if (rh.law == fem::Rheology::Law::jop && rh.mu_2 <= rh.mu_s)
-          return false;
+          {
+            last.note = "not solved: mu_2 <= mu_s";
+            return false;
+          }
         try
           {
             if (!forward(p))
               return false;
           }
-        catch (const std::exception &)
+        catch (const std::exception &e)
           {
+            last.converged = false;
+            last.note      = std::string("the solve threw: ") + e.what();
             return false;
           }
         double misfit = 0;
@@ -251,19 +281,72 @@ namespace granulo::fit
         return true;
       };
 
+      // The progress log on stderr: one line per evaluation (a long 2D fit
+      // must show its progress, and a failed one which values it visited),
+      // each line written at once (cerr is unbuffered).
+      double logged_best = std::numeric_limits<double>::infinity();
+      problem.on_evaluation = [&](const EvaluationRecord &e) {
+        std::ostringstream s;
+        if (e.number == 1)
+          s << "granulo fit: profile fit of " << data.file << ", " << fitted.size()
+            << " points" << line.description() << ", " << solver.n_dofs()
+            << " unknowns; one line per forward solve: evaluation (why), parameters, "
+               "start, Newton iterations, misfit (sum of squared residuals), wall time\n";
+        s << "granulo fit: evaluation " << e.number << " (" << e.purpose << "):";
+        for (std::size_t k = 0; k < chosen.size(); ++k)
+          s << (k ? "," : "") << ' ' << chosen[k]->name << " = " << std::setprecision(9)
+            << e.values[k];
+        s << std::setprecision(4) << "; ";
+        if (!last.solved)
+          s << (last.note.empty() ? std::string("not solved") : last.note);
+        else
+          {
+            s << (!last.warm_tried ? "own start" :
+                  last.warm        ? "warm start" :
+                                     "warm start failed (its iterations not counted), then own start");
+            s << "; " << (last.converged ? "converged" : "NOT converged") << ", "
+              << last.iterations << " Newton iterations";
+            if (!last.converged && !last.note.empty())
+              s << " (" << last.note << ")";
+            s << "; ";
+            if (e.ok)
+              {
+                s << "misfit " << std::setprecision(6) << e.misfit;
+                if (e.misfit < logged_best)
+                  s << " (best so far)";
+                logged_best = std::min(logged_best, e.misfit);
+              }
+            else
+              s << "no misfit";
+            s << "; " << std::setprecision(3) << last.wall_time_s << " s";
+          }
+        s << '\n';
+        std::cerr << s.str() << std::flush;
+      };
+
       const LeastSquaresResult ls =
         solve_least_squares(problem, data.file + " (" + std::to_string(data.x.size()) +
                                        " points, " + std::to_string(fitted.size()) + " fitted)");
       if (!ls.converged)
         throw core::SolveError(fit.prm_file + ": Fit: the profile fit did not converge (" +
                                ls.status + ") after " + std::to_string(forward_solves) +
-                               " forward solves; no output written");
+                               " forward solves (each on a line of the log above); no output "
+                               "written");
 
       // the fitted model everywhere
       fem::ProblemParameters best = base;
       best.rheology               = with_values(ls.values);
-      if (solved_values != ls.values && !forward(ls.values))
-        throw core::SolveError(fit.prm_file + ": Fit: the solve at the fitted values failed");
+      if (solved_values != ls.values)
+        {
+          const bool ok = forward(ls.values);
+          std::ostringstream s;
+          s << "granulo fit: forward solve " << forward_solves << " (at the fitted values): "
+            << (ok ? "converged" : "NOT converged") << ", " << last.iterations
+            << " Newton iterations; " << std::setprecision(3) << last.wall_time_s << " s\n";
+          std::cerr << s.str() << std::flush;
+          if (!ok)
+            throw core::SolveError(fit.prm_file + ": Fit: the solve at the fitted values failed");
+        }
 
       FitOutcome out;
       out.fits.push_back(ls);

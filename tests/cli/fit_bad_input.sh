@@ -46,8 +46,26 @@ fit "$good" "fit.prm: Fit/Parameters: 'Nonlocal amplitud' names no parameter" "u
   --set "Fit/Parameters=Nonlocal amplitud"
 fit "$good" "fit.prm: Fit/Parameters: 'b' names no parameter of the nonlocal jop" "parameter of another law" \
   --set "Fit/Parameters=b" --set "Rheology/Local law=jop"
-fit "$good" "fit.prm: Fit: the profile fit did not converge" "fit not converged" \
-  --set "Fit/Maximum forward solves=3"
+# a fit that does not converge: its progress log on stderr (a header and one
+# line per forward solve, 3 here, each "granulo fit: evaluation N (why): ..."
+# with the parameter values), then the one-line message last; no output
+rm -rf out
+"$granulo" fit fit.prm --set "Fit/Data file=$good" --set Output/Directory=out \
+  --set "Fit/Maximum forward solves=3" > stdout.txt 2> stderr.txt
+rc=$?
+evaluations=$(grep -c '^granulo fit: evaluation [0-9]* ([a-zA-Z0-9 ]*): Nonlocal amplitude = [0-9.e+-]*; .* Newton iterations; misfit .* s$' stderr.txt)
+others=$(grep -v '^granulo fit: ' stderr.txt | grep -c .)
+if [ $rc -ne 0 ] && [ "$evaluations" -eq 3 ] && [ "$others" -eq 1 ] &&
+   [ "$(grep -c '^granulo fit: evaluation 1 (start): Nonlocal amplitude = 0.48; own start; converged' stderr.txt)" -eq 1 ] &&
+   tail -n 1 stderr.txt | grep -q "fit.prm: Fit: the profile fit did not converge (evaluation budget exhausted) after 3 forward solves (each on a line of the log above); no output written" &&
+   [ ! -e out ] && ! ls -a | grep -q partial; then
+  echo "ok   fit not converged: $(tail -n 1 stderr.txt)"
+  passed=$((passed + 1))
+else
+  echo "FAIL fit not converged: rc=$rc, $evaluations evaluation lines, $others other lines:"
+  cat stderr.txt
+  failures=$((failures + 1))
+fi
 printf 'I,mu\n0.01,0.4\n0.1,0.45\n' > data/mu.csv
 expect_error "local rheology: too few points" "mu.csv (mu(I)): 2 data points are too few" \
   fit fit.prm --set "Fit/Type=local rheology" --set "Fit/Data file=data/mu.csv" \

@@ -194,6 +194,57 @@ TEST(ProfileFit, RecoversExtremeAmplitudesFromDefaultStart)
     }
 }
 
+// The progress log on stderr: a header, then one line per forward solve
+// with the evaluation number, why, the value of A, the start, Newton
+// iterations, misfit and time; the first from the start A = 0.48, the first
+// step at most one e-fold of A away (the Gauss-Newton step towards
+// A = 0.05 is longer: ln(0.48/0.05) = 2.26), the last at the fitted A.
+TEST(ProfileFit, ProgressLogOnStderr)
+{
+  const auto file = synthetic_profile(0.05, 0., 1);
+  testing::internal::CaptureStderr();
+  const auto        out = fit::fit_profile(couette(), fit_of(file, fit::FitParameters::Type::profile));
+  const std::string log = testing::internal::GetCapturedStderr();
+  std::istringstream lines(log);
+  std::string        line;
+  std::vector<std::pair<std::string, double>> evaluations; // why, A
+  unsigned int header = 0, forward_lines = 0;
+  while (std::getline(lines, line))
+    {
+      if (line.rfind("granulo fit: profile fit of " + file, 0) == 0)
+        ++header;
+      const std::string tag = "granulo fit: evaluation ";
+      if (line.rfind(tag, 0) != 0)
+        {
+          forward_lines += line.rfind("granulo fit: forward solve ", 0) == 0;
+          continue;
+        }
+      std::istringstream s(line.substr(tag.size()));
+      unsigned int       n = 0;
+      s >> n;
+      EXPECT_EQ(n, evaluations.size() + 1) << line;
+      const auto open = line.find('('), close = line.find("):");
+      ASSERT_NE(close, std::string::npos) << line;
+      const auto at = line.find("Nonlocal amplitude = ");
+      ASSERT_NE(at, std::string::npos) << line;
+      evaluations.emplace_back(line.substr(open + 1, close - open - 1),
+                               std::stod(line.substr(at + 21)));
+      EXPECT_NE(line.find("; converged, "), std::string::npos) << line;
+      EXPECT_NE(line.find(" Newton iterations; misfit "), std::string::npos) << line;
+    }
+  EXPECT_EQ(header, 1u) << log;
+  ASSERT_EQ(evaluations.size() + forward_lines, out.forward_solves) << log;
+  EXPECT_EQ(evaluations.front().first, "start");
+  EXPECT_DOUBLE_EQ(evaluations.front().second, 0.48);
+  const auto step = std::find_if(evaluations.begin(), evaluations.end(),
+                                 [](const auto &e) { return e.first == "step"; });
+  ASSERT_NE(step, evaluations.end());
+  EXPECT_LE(std::abs(std::log(step->second / 0.48)), 1.1) << step->second;
+  EXPECT_EQ(evaluations.back().first, "optimum");
+  EXPECT_NEAR(evaluations.back().second, out.fits[0].values[0], 1e-8 * out.fits[0].values[0]);
+  EXPECT_NEAR(out.fits[0].values[0], 0.05, 1e-4 * 0.05);
+}
+
 // A and the exponent together from a profile.
 TEST(ProfileFit, AmplitudeAndExponent)
 {

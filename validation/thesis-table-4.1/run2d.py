@@ -101,12 +101,22 @@ def fit(case, P, d, lam, start):
             cmd += ["--set", "Boundary conditions/Inner wall angular velocity=%r" % Omega]
         before = resource.getrusage(resource.RUSAGE_CHILDREN)
         t0, load0 = time.time(), os.getloadavg()[0]
-        p = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+        # the fit's progress log (stderr: one line per forward solve) goes to
+        # fit.log as it runs (tail -f it)
+        log = os.path.join(folder, "fit.log")
+        with open(log, "w") as err:
+            p = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=err, text=True)
         after = resource.getrusage(resource.RUSAGE_CHILDREN)
+        with open(log) as err:
+            lines = err.read().strip().splitlines()
         run = {"cpu_s": after.ru_utime - before.ru_utime + after.ru_stime - before.ru_stime,
                "wall_s": time.time() - t0, "load_start": load0,
                "load_end": os.getloadavg()[0], "exit_code": p.returncode,
-               "message": p.stderr.strip().splitlines()[-1] if p.stderr.strip() else "",
+               "message": lines[-1] if lines and p.returncode != 0 else "",
+               "forward_solves": sum(1 for q in lines if q.startswith("granulo fit: evaluation")),
+               "newton_iterations": sum(int(q.split(" Newton iterations")[0].rsplit(" ", 1)[1])
+                                        for q in lines if q.startswith("granulo fit: evaluation")
+                                        and " Newton iterations" in q),
                "start_A": start, "command": cmd}
         with open(os.path.join(folder, "run.json"), "w") as f:
             json.dump(run, f, indent=1)
@@ -144,7 +154,8 @@ for k, P in enumerate(sorted(table)):
                     msg = "stopped by hand after %.0f s of CPU, unfinished" % run["cpu_s"]
                 elif "Fit: " in msg:
                     msg = msg.split("Fit: ", 1)[1]
-                res[tag] = dict(failed=msg, run=run)
+                res[tag] = dict(failed=msg, run=run, solves=run.get("forward_solves", ""),
+                                newton=run.get("newton_iterations", ""))
                 continue
             resid = [float(q["residual"]) for q in pts if int(q["used"])]
             res[tag] = dict(A=j["parameters"]["Nonlocal amplitude"]["value"],

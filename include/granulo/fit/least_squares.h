@@ -7,6 +7,21 @@
 
 namespace granulo::fit
 {
+  /// One evaluation of the residuals as the optimiser asked for it, for a
+  /// progress log (LeastSquaresProblem::on_evaluation).
+  struct EvaluationRecord
+  {
+    unsigned int        number = 0; ///< 1, 2, ... in the order of the calls
+    /// start | step | Jacobian | Jacobian column K | optimum | optimum column K
+    /// (Levenberg-Marquardt's first point, a trial step, the base point and
+    /// the shifted points of a finite-difference Jacobian, and the fresh
+    /// Jacobian at the optimum for the intervals)
+    std::string         purpose;
+    std::vector<double> values; ///< natural values
+    bool                ok     = false;
+    double              misfit = 0; ///< sum of squared residuals (if ok)
+  };
+
   /// A weighted non-linear least-squares problem: minimise sum_i r_i(p)^2.
   /// Parameters marked log_scale are fitted in ln p (they must stay
   /// positive, and a multiplicative range such as A in [0.05, 5] is then a
@@ -28,6 +43,15 @@ namespace granulo::fit
     unsigned int max_evaluations = 200;
     /// Forward-difference step in the fit variable (ln p or p).
     double       difference_step = 1e-6;
+    /// Largest first step of Levenberg-Marquardt in the fit variables,
+    /// measured in e-folds (ln p) for log-scale parameters and in units of
+    /// |start| for the others (the scaling of the trust region is then
+    /// fixed to these units); 0: MINPACK's own, 100 times the scaled start,
+    /// which lets the first step be the whole Gauss-Newton step, however
+    /// long, and clip at a bound.
+    double       initial_step_bound = 0;
+    /// Called after every evaluation of residuals (optional).
+    std::function<void(const EvaluationRecord &)> on_evaluation;
   };
 
   /// One fitted parameter with its 95 % confidence interval.

@@ -1,0 +1,137 @@
+// The least-squares driver (Eigen's Levenberg-Marquardt) on problems with
+// closed-form answers: its evaluation log (what a profile fit prints on
+// stderr, one line per forward solve).
+
+#include <granulo/fit/least_squares.h>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+using namespace granulo;
+
+namespace
+{
+  /// y_i = a t_i with a = 2 exactly, t_i = 1 .. 10, a fitted in ln a from 0.5:
+  /// the least-squares a is sum t y / sum t^2 = 2 (zero residual).
+  fit::LeastSquaresProblem proportional(std::vector<double> &t, std::vector<double> &y)
+  {
+    for (int i = 1; i <= 10; ++i)
+      {
+        t.push_back(i);
+        y.push_back(2. * i);
+      }
+    fit::LeastSquaresProblem p;
+    p.names       = {"a"};
+    p.start       = {0.5};
+    p.log_scale   = {true};
+    p.lower       = {1e-3};
+    p.upper       = {1e3};
+    p.n_residuals = t.size();
+    p.residuals   = [&t, &y](const std::vector<double> &a, std::vector<double> &r) {
+      for (std::size_t i = 0; i < t.size(); ++i)
+        r[i] = a[0] * t[i] - y[i];
+      return true;
+    };
+    return p;
+  }
+} // namespace
+
+// Every evaluation is reported once, numbered 1, 2, ... in order, with the
+// values the residuals were evaluated at and their sum of squares
+// (recomputed here from the values); the first is the start, the last the
+// optimum (the fresh Jacobian for the intervals), and the count is the
+// result's evaluation count.
+TEST(LeastSquares, EvaluationLog)
+{
+  std::vector<double>               t, y;
+  auto                              problem = proportional(t, y);
+  std::vector<fit::EvaluationRecord> log;
+  problem.on_evaluation = [&](const fit::EvaluationRecord &e) { log.push_back(e); };
+  const auto result     = fit::solve_least_squares(problem, "test");
+  ASSERT_TRUE(result.converged) << result.status;
+  EXPECT_NEAR(result.values[0], 2., 1e-8);
+  ASSERT_EQ(log.size(), result.evaluations);
+  ASSERT_GE(log.size(), 5u);
+  for (std::size_t k = 0; k < log.size(); ++k)
+    {
+      EXPECT_EQ(log[k].number, k + 1);
+      EXPECT_TRUE(log[k].ok);
+      ASSERT_EQ(log[k].values.size(), 1u);
+      double s = 0;
+      for (std::size_t i = 0; i < t.size(); ++i)
+        s += std::pow(log[k].values[0] * t[i] - y[i], 2);
+      EXPECT_NEAR(log[k].misfit, s, 1e-12 * (1. + s)) << k;
+    }
+  EXPECT_EQ(log.front().purpose, "start");
+  EXPECT_DOUBLE_EQ(log.front().values[0], 0.5);
+  EXPECT_EQ(log.back().purpose, "optimum");
+  EXPECT_NEAR(log.back().values[0], 2., 1e-8);
+  EXPECT_EQ(log[log.size() - 2].purpose, "optimum column 1");
+  // a Jacobian is its base point and one shifted point per parameter
+  for (std::size_t k = 0; k + 1 < log.size(); ++k)
+    {
+      if (log[k].purpose == "Jacobian")
+        {
+          EXPECT_EQ(log[k + 1].purpose, "Jacobian column 1");
+        }
+    }
+}
+
+// A failed evaluation is reported as failed (no misfit) and counts.
+TEST(LeastSquares, EvaluationLogReportsFailures)
+{
+  std::vector<double> t, y;
+  auto                problem = proportional(t, y);
+  const auto          model   = problem.residuals;
+  // the model fails above a = 1.5: the optimum a = 2 is out of reach
+  problem.residuals = [model](const std::vector<double> &a, std::vector<double> &r) {
+    return a[0] <= 1.5 && model(a, r);
+  };
+  problem.max_evaluations = 30;
+  unsigned int failed = 0, n = 0;
+  problem.on_evaluation   = [&](const fit::EvaluationRecord &e) {
+    ++n;
+    EXPECT_EQ(e.ok, e.values[0] <= 1.5) << e.values[0];
+    failed += !e.ok;
+  };
+  const auto result = fit::solve_least_squares(problem, "test");
+  EXPECT_EQ(n, result.evaluations);
+  EXPECT_GT(failed, 0u);
+}
+
+// The first step bound (LeastSquaresProblem::initial_step_bound, in e-folds
+// of a log-scale parameter). From a = 0.5 the Gauss-Newton step in ln a of
+// the proportional model is (2 - 0.5)/0.5 = 3 e-folds (to 0.5 e^3 = 10.04),
+// and MINPACK's own first trust radius takes it whole; a bound of 1 keeps
+// the first step within one e-fold (0.5 e = 1.359, to 10 %), and the fit still
+// reaches a = 2. (A profile fit in the 2D thesis cell went from A = 0.48 to
+// the bound 1e-3 in its first step: a failed forward solve of 83 s.)
+TEST(LeastSquares, InitialStepBound)
+{
+  for (const double bound : {0., 1.})
+    {
+      std::vector<double> t, y;
+      auto                problem = proportional(t, y);
+      problem.initial_step_bound  = bound;
+      std::vector<double> steps;
+      problem.on_evaluation = [&](const fit::EvaluationRecord &e) {
+        if (e.purpose == "step")
+          steps.push_back(e.values[0]);
+      };
+      const auto result = fit::solve_least_squares(problem, "test");
+      ASSERT_TRUE(result.converged) << result.status;
+      EXPECT_NEAR(result.values[0], 2., 1e-8) << bound;
+      ASSERT_FALSE(steps.empty());
+      // (MINPACK's lmpar puts a bounded step within 10 % of the bound)
+      if (bound == 0.)
+        EXPECT_NEAR(steps[0], 0.5 * std::exp(3.), 1e-5 * steps[0]) // (finite-difference Jacobian)
+          << "MINPACK's own first step";
+      else
+        {
+          EXPECT_LE(std::log(steps[0] / 0.5), 1.1) << "the bounded first step " << steps[0];
+          EXPECT_GE(std::log(steps[0] / 0.5), 0.9) << "the bounded first step " << steps[0];
+        }
+    }
+}
