@@ -3,9 +3,10 @@
 
 For every fill height H = 10, 20, 30, 40, 50 mm, `granulo solve
 prm/split-bottom.prm --set Geometry/Height=H` (the bundled set-up, mesh
-included) gives omega(r) on the free surface; omega/Omega is fitted with
-the error function 1/2 (1 + erf((r - R_c)/W)). The same case is solved on
-the mesh refined once more (REFINED below) and the largest change of
+included: two adaptive cycles from 40 x 30) gives omega(r) on the free
+surface; omega/Omega is fitted with the error function 1/2 (1 + erf((r -
+R_c)/W)). The same case is solved with one more adaptive cycle (REFINED
+below) and the largest change of
 omega/Omega at the radii of the bundled mesh is reported: the profile's
 mesh convergence. Then power laws W = a H^alpha and
 (R_s - R_c)/R_s = c (H/R_s)^beta are fitted (least squares in logs) and
@@ -45,11 +46,8 @@ R_in, R_s, R_out, Omega = 0.065, 0.085, 0.105, 0.16
 # "one more refinement" of the bundled set-up: every cell of its mesh split
 # once (an adaptive cycle that refines all cells and coarsens none; the
 # solution is carried over to the refined mesh, then Newton converges there)
-REFINED = ["--set", "Mesh refinement/Type=adaptive",
-           "--set", "Mesh refinement/Refinement cycles=1",
-           "--set", "Mesh refinement/Refinement fraction=1",
-           "--set", "Mesh refinement/Coarsening fraction=0",
-           "--set", "Mesh refinement/Maximum number of cells=100000"]
+# one more adaptive cycle than the bundled set-up's two
+REFINED = ["--set", "Mesh refinement/Refinement cycles=3"]
 # heights whose refined run is made (all by default; run.py GRANULO H ...)
 refine_heights = heights_mm
 # largest omega/Omega of the fitted erf at the inner cylinder for a height to
