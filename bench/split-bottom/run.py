@@ -81,6 +81,9 @@ for c in range(1, 7):
 for w in (0.0, 0.1):
     for c in range(2, 6):
         CASES["adaptive-w%g-40x30-c%d" % (w, c)] = (adaptive(40, 30, c, weight=w), 0)
+for f in (0.15, 0.5):
+    for c in range(2, 6):
+        CASES["adaptive-w0-f%g-40x30-c%d" % (f, c)] = (adaptive(40, 30, c, fraction=f, weight=0.0), 0)
 CASES["graded-60x30-c1"] = (uniform_cycles(60, 30, 1) + GRADED, 0)
 # the bundled set-up (two adaptive cycles from 40 x 30, omega indicator)
 CASES["bundled"] = ([], 0)
