@@ -1,14 +1,16 @@
 #!/usr/bin/python3
 """Plot v_theta(r) of every layer of the bottom-driven run (data/layers.csv),
 the Eq. 4.1 fits of the bottom and mid-height layers (output/fit-*/), and
-Eq. 4.1 with the thesis Table 4.1 lambda = 10.1 mm; writes profiles.png and
-results.csv (lambda per layer beside the thesis value).
+Eq. 4.1 with the thesis Table 4.1 lambda of the variant's P and d_L/d_S
+(10.1 mm at 10 kPa, 1.5); writes profiles.png and results.csv (lambda per
+layer beside the thesis value).
 
 usage: plot.py [VARIANT]   (VARIANT = with-bottom: data/with-bottom/,
                             output/fit-with-bottom-*/, profiles-with-bottom.png,
                             results-with-bottom.csv; the same for seed2 (the
                             second seed), one-plate (the one-piece top plate)
-                            and one-plate-with-bottom (both))"""
+                            and one-plate-with-bottom (both); every name of
+                            variant.py, e.g. with-bottom-p25)"""
 import csv
 import json
 import math
@@ -20,12 +22,17 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 
+import variant as variants
+
 here = os.path.dirname(os.path.abspath(__file__))
 variant = sys.argv[1] if len(sys.argv) > 1 else ""
 suffix = "-" + variant if variant else ""
 rows = list(csv.DictReader(open(os.path.join(here, "data", variant, "layers.csv"))))
 zs = sorted({float(r["z"]) for r in rows})
 omega, r_in = 10.0, 0.021
+v = variants.parse(variant)
+r_surface_out = v["r_out"] - 0.5 * variants.D_S
+thesis = v["thesis"]
 fig, (a, b) = plt.subplots(1, 2, figsize=(10, 4))
 for k, z in enumerate(zs):
     layer = [r for r in rows if float(r["z"]) == z]
@@ -54,25 +61,25 @@ for name in ("bottom", "mid"):
     y = [float(c["model"]) for c in curve]
     for ax in (a, b):
         ax.plot(x, y, "--", label="Eq. 4.1 fit, %s: $\\lambda$ = %.1f mm" % (name, p["value"] * 1e3))
-x = [r_in * 1e3 + 13 * k / 100 for k in range(101)]
+x = [r_in * 1e3 + 1e3 * (r_surface_out - r_in) * k / 100 for k in range(101)]
 for ax in (a, b):
-    ax.plot(x, [omega * r_in * math.exp(-(xx * 1e-3 - r_in) / 0.0101) for xx in x], "k:",
-            label="Eq. 4.1, thesis $\\lambda$ = 10.1 mm")
+    if thesis:
+        ax.plot(x, [omega * r_in * math.exp(-(xx * 1e-3 - r_in) / (1e-3 * thesis[0])) for xx in x],
+                "k:", label="Eq. 4.1, thesis $\\lambda$ = %.1f mm" % thesis[0])
     ax.set_xlabel("r [mm]")
     ax.set_ylabel("$v_\\theta$ [m/s]")
 b.set_yscale("log")
 a.legend(fontsize=7)
-plate = "one-piece top plate" if variant.startswith("one-plate") else "6 top rings"
-if "seed" in variant:
-    plate += ", seed " + variant.split("seed")[1]
-fig.suptitle("bottom-driven annulus (R = 20-35 mm, bottom%s at 10 rad/s, P = 10 kPa, %s, $d_L/d_S$ = 1.5)"
-             % (" and inner cylinder" if "with-bottom" in variant else "", plate), fontsize=9)
+plate = "one-piece top plate" if v["one_plate"] else "6 top rings"
+fig.suptitle("bottom-driven annulus (bottom%s at 10 rad/s, %s, %s)"
+             % (" and inner cylinder" if v["with_bottom"] else "", plate, variants.describe(v)),
+             fontsize=9)
 fig.tight_layout()
 fig.savefig(os.path.join(here, "profiles%s.png" % suffix), dpi=120)
 with open(os.path.join(here, "results%s.csv" % suffix), "w", newline="") as f:
     w = csv.DictWriter(f, fieldnames=list(results[0]) + ["thesis_lambda_mm"], lineterminator="\n")
     w.writeheader()
     for r in results:
-        w.writerow(dict(r, thesis_lambda_mm="10.1 +- 0.8"))
+        w.writerow(dict(r, thesis_lambda_mm="%.1f +- %.1f" % thesis if thesis else ""))
 for r in results:
     print(r)
