@@ -168,6 +168,14 @@ namespace granulo::dem
                       "edges against the stationary cylinders and can leave the interior "
                       "almost unloaded; with rings, every ring presses with the confining "
                       "pressure.");
+    prm.declare_entry("Top ring play", "0.5", Double(0),
+                      "annular-bottom with Top plate rings > 1: how far (in small diameters) "
+                      "neighbouring rings may move apart along z from where they were built; "
+                      "at that play they move together (a perfectly inelastic collision, "
+                      "momentum kept). Free rings let grains enter the step between two rings "
+                      "and climb onto the lower one, which then sinks under them without "
+                      "end (validation/thesis-dem, d_L/d_S = 1.25: a ring 8 mm below its "
+                      "neighbours, 124 grains on it); a large value leaves the rings free.");
     prm.declare_entry("Outer wall", "pressure", Selection("pressure|fixed"),
                       "pressure: the outer radius is servoed to Loading/Confining pressure; "
                       "fixed: the servo compacts the loose packing until the wall reaches "
@@ -339,6 +347,7 @@ namespace granulo::dem
     p.bottom_angular_velocity = prm.get_double("Bottom angular velocity");
     p.inner_cylinder_with_bottom = prm.get("Inner cylinder") == "with-bottom";
     p.top_plate_rings            = static_cast<unsigned int>(prm.get_integer("Top plate rings"));
+    p.top_ring_play              = prm.get_double("Top ring play");
     prm.leave_subsection();
 
     prm.enter_subsection("LAMMPS");

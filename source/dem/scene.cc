@@ -522,6 +522,10 @@ namespace granulo::dem
                 top.load_area       = n_rings == 1 ? area : M_PI * (r1 * r1 - r0 * r0);
                 top.max_speed       = std::sqrt(prm.pressure / prm.density);
               }
+            for (int k = 0; k + 1 < n_rings; ++k)
+              sim.load_links.emplace_back(3 + k, 4 + k);
+            sim.load_link_play = prm.top_ring_play * dw;
+            sim.set_load_link_reference();
             insert_randomly(sim.particles, box, d, prm.density,
                             [&](double r, std::size_t) {
                               const double lo = a + r, hi = b - r;

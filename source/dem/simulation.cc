@@ -183,6 +183,68 @@ namespace granulo::dem
             break;
         }
       }
+    // The linked plates' velocities for this step's drift.
+    limit_load_link_play();
+  }
+
+  std::vector<double> Simulation::load_link_offsets() const
+  {
+    std::vector<double> sum(walls.size(), 0.0), count(walls.size(), 0.0);
+    std::vector<char>   linked(walls.size(), 0);
+    for (const auto &[a, b] : load_links)
+      linked[static_cast<std::size_t>(a)] = linked[static_cast<std::size_t>(b)] = 1;
+    const auto &p = particles;
+    for (std::size_t i = 0; i < p.size(); ++i)
+      {
+        const int g = p.wall_group[i];
+        if (g >= 0 && linked[static_cast<std::size_t>(g)])
+          {
+            const auto gg = static_cast<std::size_t>(g);
+            sum[gg] += p.position[i][walls[gg].load_axis];
+            count[gg] += 1;
+          }
+      }
+    for (std::size_t g = 0; g < walls.size(); ++g)
+      if (count[g] > 0)
+        sum[g] = sum[g] / count[g] - (g < load_link_reference.size() ? load_link_reference[g] : 0.0);
+    return sum;
+  }
+
+  void Simulation::set_load_link_reference()
+  {
+    load_link_reference.assign(walls.size(), 0.0);
+    load_link_reference = load_link_offsets();
+  }
+
+  void Simulation::limit_load_link_play()
+  {
+    if (load_links.empty())
+      return;
+    const double dt     = time_step;
+    const auto   offset = load_link_offsets();
+    // Sweep until no pair is left separating beyond its play (a merge can
+    // make a neighbouring pair separate again), at most walls.size() + 1
+    // sweeps.
+    for (std::size_t sweep = 0; sweep <= walls.size(); ++sweep)
+      {
+        bool merged = false;
+        for (const auto &[ia, ib] : load_links)
+          {
+            WallGroup &a = walls[static_cast<std::size_t>(ia)], &b = walls[static_cast<std::size_t>(ib)];
+            const int    ax = a.load_axis;
+            double      &va = a.velocity[ax], &vb = b.velocity[ax];
+            const double s  = offset[static_cast<std::size_t>(ia)] - offset[static_cast<std::size_t>(ib)] +
+                             dt * (va - vb);
+            if ((s > load_link_play && va > vb) || (s < -load_link_play && va < vb))
+              {
+                const double v = (a.total_mass * va + b.total_mass * vb) / (a.total_mass + b.total_mass);
+                va = vb = v;
+                merged = true;
+              }
+          }
+        if (!merged)
+          break;
+      }
   }
 
   void Simulation::advance()

@@ -313,3 +313,78 @@ TEST(dem_annular_bottom, TopPlateRingsMoveOnTheirOwn)
   EXPECT_NEAR(sample[3].normal_force, prm.contact.normal_stiffness * delta, 1e-6);
   EXPECT_EQ(sample[4].normal_force, 0);
 }
+
+// Neighbouring rings move apart along z by at most Top ring play small
+// diameters. Three rings, no load, no gravity, no grain touching them (the
+// loose packing lies below), started upward at 5, 2 and 0 m/s: free, the
+// inner pair would part by 3 m/s x 1 ms = 3 mm; with a play of 0.5 d_S =
+// 1 mm each pair moves together once it reaches its play, so that after
+// 1 ms every pair is within its play (to one step's relative travel), all
+// three move at the common velocity total momentum / total mass (the
+// merges are perfectly inelastic, momentum kept to rounding), and the
+// inner pair sits 1 mm apart, the outer pair in between. The same start
+// with a play of 100 d_S moves freely: 3 mm and 2 mm apart.
+TEST(dem_annular_bottom, TopRingsMoveApartOnlyByTheirPlay)
+{
+  for (const double play : {0.5, 100.0})
+    {
+      auto prm            = small_cell(play < 1 ? "bottom-ring-play" : "bottom-ring-free");
+      prm.top_plate_rings = 3;
+      prm.top_ring_play   = play;
+      Scene s             = build_scene(prm);
+      auto &sim           = s.sim;
+      ASSERT_EQ(sim.load_links.size(), 2u);
+      EXPECT_EQ(sim.load_links[0], std::make_pair(3, 4));
+      EXPECT_EQ(sim.load_links[1], std::make_pair(4, 5));
+      EXPECT_EQ(sim.load_link_play, play * prm.small_diameter);
+      const double v0[3] = {5, 2, 0};
+      for (int k = 0; k < 3; ++k)
+        {
+          WallGroup &w      = sim.walls[3 + static_cast<std::size_t>(k)];
+          w.target_pressure = 0;
+          w.max_speed       = 0;
+          w.velocity        = {0, 0, v0[k]};
+        }
+      sim.initialize(prm.skin * prm.large_diameter);
+      double momentum = 0, mass = 0;
+      for (int k = 0; k < 3; ++k)
+        {
+          const WallGroup &w = sim.walls[3 + static_cast<std::size_t>(k)];
+          EXPECT_EQ(w.total_force.z, 0) << "ring " << k << " touches a grain";
+          momentum += w.total_mass * v0[k];
+          mass += w.total_mass;
+        }
+      const auto start = sim.load_link_offsets();
+      for (int k = 0; k < 3; ++k)
+        EXPECT_NEAR(start[3 + static_cast<std::size_t>(k)], 0, 1e-15);
+      const int steps = static_cast<int>(std::lround(1e-3 / sim.time_step));
+      for (int n = 0; n < steps; ++n)
+        sim.advance();
+      const auto   z  = sim.load_link_offsets();
+      const double s0 = z[3] - z[4], s1 = z[4] - z[5];
+      double       p  = 0;
+      for (int k = 0; k < 3; ++k)
+        p += sim.walls[3 + static_cast<std::size_t>(k)].total_mass *
+             sim.walls[3 + static_cast<std::size_t>(k)].velocity.z;
+      EXPECT_NEAR(p, momentum, 1e-12 * momentum);
+      if (play < 1)
+        {
+          const double limit = play * prm.small_diameter, step = 5 * sim.time_step;
+          EXPECT_LE(s0, limit + 1e-15);
+          EXPECT_GT(s0, limit - step);
+          EXPECT_LE(s1, limit + 1e-15);
+          EXPECT_GT(s1, 0);
+          for (int k = 0; k < 3; ++k)
+            EXPECT_NEAR(sim.walls[3 + static_cast<std::size_t>(k)].velocity.z, momentum / mass,
+                        1e-12 * momentum / mass)
+              << "ring " << k;
+        }
+      else
+        {
+          EXPECT_NEAR(s0, 3e-3, 1e-12);
+          EXPECT_NEAR(s1, 2e-3, 1e-12);
+          for (int k = 0; k < 3; ++k)
+            EXPECT_EQ(sim.walls[3 + static_cast<std::size_t>(k)].velocity.z, v0[k]);
+        }
+    }
+}

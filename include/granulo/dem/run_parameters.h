@@ -86,6 +86,9 @@ namespace granulo::dem
     /// carrying the confining pressure over its own share of the annulus
     /// (1: one rigid plate).
     unsigned int top_plate_rings = 1;
+    /// annular-bottom: how far neighbouring rings may move apart along z
+    /// (small diameters) before they move together.
+    double top_ring_play = 0.5;
 
     // LAMMPS interoperability
     std::string         data_file, dump_file, contact_dump_file;

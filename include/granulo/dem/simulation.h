@@ -97,6 +97,19 @@ namespace granulo::dem
     double                 time_step = 1e-6;
     std::vector<WallGroup> walls;
     BoxServo               servo;
+    /// Pairs of load-controlled wall groups (neighbouring rings of a
+    /// segmented plate) whose positions along their load axis may differ by
+    /// at most load_link_play from where they were built: before every
+    /// drift, a pair that would move further apart than that takes the
+    /// common, mass-weighted velocity (a perfectly inelastic collision of
+    /// two plates at the end of their play, momentum kept), so that no
+    /// grain can enter the step between two rings and climb onto the lower
+    /// one. Built by the scene (not in checkpoints, like the walls' motions).
+    std::vector<std::pair<int, int>> load_links;
+    double                           load_link_play = 0;
+    /// Per wall group, the mean position along its load axis of its spheres
+    /// as built (the offsets are measured from it).
+    std::vector<double> load_link_reference;
 
     std::int64_t step   = 0;
     double       time   = 0;
@@ -198,6 +211,15 @@ namespace granulo::dem
 
     void move_walls_and_box();
     void compute_forces();
+  public:
+    /// Mean position along its load axis of every wall group's spheres,
+    /// minus that at load_link_reference (0 for groups without links).
+    std::vector<double> load_link_offsets() const;
+    /// Apply load_links to the plates' velocities (called before the drift).
+    void limit_load_link_play();
+    /// Record load_link_reference from the current positions.
+    void set_load_link_reference();
+  private:
     /// virial: 0 none, 1 sum f_y d_y, 2 sum f.d (per owner particle, for
     /// the box servo).
     template <class Law, int virial>
