@@ -30,9 +30,9 @@ suffix = "-" + variant if variant else ""
 rows = list(csv.DictReader(open(os.path.join(here, "data", variant, "layers.csv"))))
 zs = sorted({float(r["z"]) for r in rows})
 omega, r_in = 10.0, 0.021
-v = variants.parse(variant)
-r_surface_out = v["r_out"] - 0.5 * variants.D_S
-thesis = v["thesis"]
+var = variants.parse(variant)
+r_surface_out = var["r_out"] - 0.5 * variants.D_S
+thesis = var["thesis"]
 fig, (a, b) = plt.subplots(1, 2, figsize=(10, 4))
 for k, z in enumerate(zs):
     layer = [r for r in rows if float(r["z"]) == z]
@@ -70,9 +70,9 @@ for ax in (a, b):
     ax.set_ylabel("$v_\\theta$ [m/s]")
 b.set_yscale("log")
 a.legend(fontsize=7)
-plate = "one-piece top plate" if v["one_plate"] else "6 top rings"
+plate = "one-piece top plate" if var["one_plate"] else "6 top rings"
 fig.suptitle("bottom-driven annulus (bottom%s at 10 rad/s, %s, %s)"
-             % (" and inner cylinder" if v["with_bottom"] else "", plate, variants.describe(v)),
+             % (" and inner cylinder" if var["with_bottom"] else "", plate, variants.describe(var)),
              fontsize=9)
 fig.tight_layout()
 fig.savefig(os.path.join(here, "profiles%s.png" % suffix), dpi=120)

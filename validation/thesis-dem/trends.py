@@ -58,14 +58,19 @@ for path in sorted(glob.glob(os.path.join(here, "data", "**", "summary.json"), r
 
 runs, layers = [], []
 for name in names:
-    v = variants.parse(name)
+    # data/free-rings/VARIANT: the runs before Annular/Top ring play (the
+    # rings moved freely), kept beside the runs with the play
+    free_rings = name.startswith("free-rings/")
+    short = name.split("/", 1)[1] if free_rings else name
+    v = variants.parse("" if short == "base" else short)
     d = os.path.join(here, "data", name)
     s = json.load(open(os.path.join(d, "summary.json")))
     t = read_time(os.path.join(d, "time.txt"))
     win = s.get("window", {})
     n_total = s["n_steps"]  # preparation included
+    plate = "one-piece" if v["one_plate"] else ("6 free rings" if free_rings else "6 rings")
     run = dict(variant=name or "(base)", drive="with-bottom" if v["with_bottom"] else "stationary",
-               plate="one-piece" if v["one_plate"] else "6 rings", p_kPa=v["p_kpa"],
+               plate=plate, p_kPa=v["p_kpa"],
                ratio=v["ratio"], r_out_mm=1e3 * v["r_out"], seed=v["seed"] or 1,
                n_particles=s["n_particles"], mean_diameter_mm=1e3 * s["mean_diameter"],
                steps_per_contact=round(s["steps_per_contact"], 2),
@@ -80,7 +85,8 @@ for name in names:
     run["wall_s"] = t.get("wall")
     runs.append(run)
     eq41 = {}
-    res = os.path.join(here, "results%s.csv" % ("-" + name if name else ""))
+    res = (os.path.join(d, "results.csv") if free_rings else
+           os.path.join(here, "results%s.csv" % ("-" + name if name else "")))
     if os.path.exists(res):
         for r in csv.DictReader(open(res)):
             eq41[r["layer"]] = r
