@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <sstream>
 
 namespace granulo::fit
 {
@@ -164,12 +165,42 @@ namespace granulo::fit
     lm.setMaxfev(problem.max_evaluations);
     lm.setXtol(1e-6);
     lm.setFtol(1e-8);
-    const auto status = lm.minimize(x);
-
     using namespace Eigen::LevenbergMarquardtSpace;
+    // lm.minimize(x), one accepted step at a time, with the statistical
+    // stop of problem.step_tolerance_in_standard_errors
+    auto status         = lm.minimizeInit(x);
+    bool within_errors  = false;
+    if (status != ImproperInputParameters)
+      do
+        {
+          const Eigen::VectorXd before = x;
+          status                       = lm.minimizeOneStep(x);
+          if (status == Running && problem.step_tolerance_in_standard_errors > 0 &&
+              lm.lm_param() == 0. && problem.n_residuals > n)
+            {
+              const Eigen::MatrixXd JTJ = lm.jacobian().transpose() * lm.jacobian();
+              Eigen::FullPivLU<Eigen::MatrixXd> lu(JTJ);
+              if (lu.isInvertible())
+                {
+                  const Eigen::MatrixXd C =
+                    lm.fvec().squaredNorm() / (problem.n_residuals - n) * lu.inverse();
+                  within_errors = true;
+                  for (unsigned int k = 0; k < n; ++k)
+                    within_errors = within_errors &&
+                                    std::abs(x[k] - before[k]) <=
+                                      problem.step_tolerance_in_standard_errors *
+                                        std::sqrt(std::max(0., C(k, k)));
+                }
+            }
+        }
+      while (status == Running && !within_errors);
+
     LeastSquaresResult result;
-    result.status    = status_name(status);
-    result.converged = status == RelativeReductionTooSmall ||
+    std::ostringstream within;
+    within << "the last Gauss-Newton step moved every parameter by less than "
+           << problem.step_tolerance_in_standard_errors << " of its standard error";
+    result.status    = within_errors ? within.str() : status_name(status);
+    result.converged = within_errors || status == RelativeReductionTooSmall ||
                        status == RelativeErrorTooSmall ||
                        status == RelativeErrorAndReductionTooSmall ||
                        status == CosinusTooSmall || status == FtolTooSmall ||

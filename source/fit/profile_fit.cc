@@ -240,6 +240,16 @@ namespace granulo::fit
       // failed forward solve of 200 Newton iterations, 83 s) before
       // shortening it.
       problem.initial_step_bound = 1.;
+      // Converged when a Gauss-Newton step moves every parameter by less
+      // than 5 % of its standard error (the optimum is then within about
+      // 3 % of it): in the 2D thesis cell (rms ln misfit ~2.4, the data are
+      // not of the model's shape) Levenberg-Marquardt alternated about
+      // A = 0.119 with a rate of about -0.85, in steps of 1-6 % of A
+      // (0.02-0.12 standard errors of ln A, 0.46), the misfit falling by
+      // 1e-5 relative per step, until the budget of 40 solves was spent
+      // (P = 10 kPa, d_L/d_S = 2, validation/thesis-table-4.1); now it
+      // stops after 29 at A = 0.118 (0.047 .. 0.295).
+      problem.step_tolerance_in_standard_errors = 0.05;
       // the parameters of the solver's current solution (empty: failed)
       std::vector<double> solved_values;
       problem.residuals = [&](const std::vector<double> &p, std::vector<double> &r) {

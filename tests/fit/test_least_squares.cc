@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <map>
 #include <vector>
 
 using namespace granulo;
@@ -134,4 +135,80 @@ TEST(LeastSquares, InitialStepBound)
           EXPECT_GE(std::log(steps[0] / 0.5), 0.9) << "the bounded first step " << steps[0];
         }
     }
+}
+
+// A large-residual problem (the model cannot fit the data): r_i =
+// exp(-a t_i) - 3 exp(-t_i^2), 60 points t in [0.05, 3], a fitted in ln a
+// from a = 1. Gauss-Newton converges linearly there, each step overshooting
+// the last by half (a rate of -0.48, measured), and MINPACK's tolerances
+// take many evaluations. With step_tolerance_in_standard_errors = 0.01 the
+// fit stops when a step is below 1 % of the standard error of ln a, within
+// 1 % of it of the optimum that a golden-section search of the misfit (an
+// independent method) finds, in fewer evaluations.
+TEST(LeastSquares, StopsWithinOnePercentOfTheStandardError)
+{
+  std::vector<double> t;
+  for (int i = 0; i < 60; ++i)
+    t.push_back(0.05 + 2.95 * i / 59.);
+  auto residuals = [&t](const double x, std::vector<double> &r) {
+    for (std::size_t i = 0; i < t.size(); ++i)
+      r[i] = std::exp(-t[i] * std::exp(x)) - 3. * std::exp(-t[i] * t[i]);
+  };
+  auto misfit = [&](const double x) {
+    std::vector<double> r(t.size());
+    residuals(x, r);
+    double s = 0;
+    for (const double v : r)
+      s += v * v;
+    return s;
+  };
+  // golden section on [-3, 1] (the misfit has one minimum there)
+  double lo = -3., hi = 1.;
+  const double g = (std::sqrt(5.) - 1.) / 2.;
+  while (hi - lo > 1e-12)
+    {
+      const double a = hi - g * (hi - lo), b = lo + g * (hi - lo);
+      (misfit(a) < misfit(b) ? hi : lo) = (misfit(a) < misfit(b) ? b : a);
+    }
+  const double x_opt = 0.5 * (lo + hi);
+  // standard error of ln a at the optimum: s^2 / J^T J, J by central differences
+  double       JTJ = 0;
+  {
+    std::vector<double> rp(t.size()), rm(t.size());
+    residuals(x_opt + 1e-6, rp);
+    residuals(x_opt - 1e-6, rm);
+    for (std::size_t i = 0; i < t.size(); ++i)
+      JTJ += std::pow((rp[i] - rm[i]) / 2e-6, 2);
+  }
+  const double sigma = std::sqrt(misfit(x_opt) / (t.size() - 1) / JTJ);
+  ASSERT_GT(sigma, 0.);
+
+  std::map<double, unsigned int> evaluations;
+  for (const double tolerance : {0., 0.01})
+    {
+      fit::LeastSquaresProblem p;
+      p.names       = {"a"};
+      p.start       = {1.};
+      p.log_scale   = {true};
+      p.lower       = {1e-6};
+      p.upper       = {1e6};
+      p.n_residuals = t.size();
+      p.residuals   = [&](const std::vector<double> &a, std::vector<double> &r) {
+        residuals(std::log(a[0]), r);
+        return true;
+      };
+      p.step_tolerance_in_standard_errors = tolerance;
+      const auto result                   = fit::solve_least_squares(p, "test");
+      ASSERT_TRUE(result.converged) << result.status;
+      EXPECT_LE(std::abs(std::log(result.values[0]) - x_opt), 0.01 * sigma)
+        << "tolerance " << tolerance << ": ln a = " << std::log(result.values[0])
+        << ", optimum " << x_opt << ", sigma " << sigma;
+      // the interval is the Jacobian's at the optimum either way
+      EXPECT_NEAR(result.parameters[0].standard_error, sigma, 0.01 * sigma) << tolerance;
+      if (tolerance > 0)
+        EXPECT_NE(result.status.find("less than 0.01 of its standard error"), std::string::npos)
+          << result.status;
+      evaluations[tolerance] = result.evaluations;
+    }
+  EXPECT_LT(evaluations[0.01], evaluations[0.]);
 }

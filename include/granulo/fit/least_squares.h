@@ -50,6 +50,15 @@ namespace granulo::fit
     /// which lets the first step be the whole Gauss-Newton step, however
     /// long, and clip at a bound.
     double       initial_step_bound = 0;
+    /// Stop, converged, when an accepted Gauss-Newton step (one that the
+    /// trust region did not shorten) moves every fit variable by less than
+    /// this many of its standard errors (from the step's Jacobian and the
+    /// new residuals); 0: MINPACK's tolerances only (relative misfit
+    /// reduction 1e-8, relative step 1e-6). Where the model cannot fit the
+    /// data (a large residual), Gauss-Newton converges linearly, each step
+    /// overshooting the last, and those tolerances cost dozens of
+    /// evaluations for digits far below the interval.
+    double       step_tolerance_in_standard_errors = 0;
     /// Called after every evaluation of residuals (optional).
     std::function<void(const EvaluationRecord &)> on_evaluation;
   };
