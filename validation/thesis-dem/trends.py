@@ -12,7 +12,8 @@ mean diameter) and time.txt (CPU, wall). Writes
   trends-with-bottom.png  free-amplitude lambda of every layer, inner
                     cylinder with the bottom, against P (d_L/d_S = 1.5)
                     and against d_L/d_S (10 kPa), thesis Table 4.1 in black
-  trends.png        the same for stationary cylinders: Eq. 4.1 lambda of
+  trends.png        the same for stationary cylinders (ring play 0.5 d_S;
+                    trends-free-rings.png: free rings): Eq. 4.1 lambda of
                     the bottom layer (the only layer where it was fitted
                     to bins that all moved), when such runs exist
 
@@ -68,6 +69,7 @@ for name in names:
     t = read_time(os.path.join(d, "time.txt"))
     win = s.get("window", {})
     n_total = s["n_steps"]  # preparation included
+    free_rings = free_rings or (v["play"] is not None and v["play"] >= 50)
     plate = "one-piece" if v["one_plate"] else ("6 free rings" if free_rings else "6 rings")
     run = dict(variant=name or "(base)", drive="with-bottom" if v["with_bottom"] else "stationary",
                plate=plate, p_kPa=v["p_kpa"],
@@ -123,9 +125,9 @@ def num(x):
         return float("nan")
 
 
-def panels(drive, fname, pick):
+def panels(drive, fname, pick, plate="6 rings"):
     """pick(row) -> (value, err_low, err_high) or None; one series per layer."""
-    rows = [r for r in layers if r["drive"] == drive and r["plate"] == "6 rings"]
+    rows = [r for r in layers if r["drive"] == drive and r["plate"] == plate]
     if not rows:
         return
     fig, axes = plt.subplots(1, 2, figsize=(10, 4))
@@ -159,6 +161,7 @@ def panels(drive, fname, pick):
         ax.legend(fontsize=6)
     what = ("free-amplitude exponential per layer, inner cylinder with the bottom"
             if drive == "with-bottom" else "Eq. 4.1 on the bottom layer, stationary cylinders")
+    what += ", ring play 0.5 $d_S$" if plate == "6 rings" else ", free rings"
     fig.suptitle("reduced bottom-driven cell (R_in = 20 mm, 10 rad/s, 6 rings): %s" % what,
                  fontsize=9)
     fig.tight_layout()
@@ -179,6 +182,7 @@ def eq41_bottom(r):
 
 panels("with-bottom", "trends-with-bottom.png", free)
 panels("stationary", "trends.png", eq41_bottom)
+panels("stationary", "trends-free-rings.png", eq41_bottom, plate="6 free rings")
 for r in runs:
     print(r["variant"], r["p_kPa"], r["ratio"], r["r_out_mm"], r["window_from_step"],
           r["steady"], r["cpu_s"])

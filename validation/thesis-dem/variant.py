@@ -9,6 +9,8 @@ A name is an optional drive prefix followed by tokens joined with '-':
   drX            d_L/d_S = X (d_S = 2 mm stays; d_L = 2 mm * X)
   pY             confining pressure Y kPa on each top ring (default 10)
   roZ            outer cylinder at Z mm (sphere centres; default 35)
+  playX          Annular/Top ring play = X small diameters (default 0.5;
+                 play100: free rings, as before the play existed)
 e.g. with-bottom-p25, with-bottom-dr1.25, with-bottom-dr2-ro36.5, seed3.
 
 The cell keeps the reduced cell's fill height (13.7 mm at phi = 0.6): the
@@ -40,7 +42,7 @@ THESIS = {(10, 1.25): (8.2, 0.6), (10, 1.5): (10.1, 0.8), (10, 2.0): (13.4, 1.1)
 
 def parse(name):
     v = dict(name=name, with_bottom=False, one_plate=False, seed=None, ratio=BASE_RATIO,
-             p_kpa=10.0, r_out=BASE_R_OUT)
+             p_kpa=10.0, r_out=BASE_R_OUT, play=None)
     rest = name
     for prefix, key in (("one-plate", "one_plate"), ("with-bottom", "with_bottom")):
         if rest == prefix or rest.startswith(prefix + "-"):
@@ -48,9 +50,9 @@ def parse(name):
             rest = rest[len(prefix):].lstrip("-")
     seen = set()
     for tok in filter(None, rest.split("-")):
-        m = re.fullmatch(r"(seed|dr|p|ro)([0-9]+(?:\.[0-9]+)?)", tok)
+        m = re.fullmatch(r"(seed|dr|play|p|ro)([0-9]+(?:\.[0-9]+)?)", tok)
         if not m or m.group(1) in seen:
-            raise ValueError("variant '%s': token '%s' is none of seedN, drX, pY, roZ "
+            raise ValueError("variant '%s': token '%s' is none of seedN, drX, pY, roZ, playX "
                              "(or repeats one)" % (name, tok))
         kind, x = m.group(1), float(m.group(2))
         seen.add(kind)
@@ -62,6 +64,8 @@ def parse(name):
             v["ratio"] = x
         elif kind == "p":
             v["p_kpa"] = x
+        elif kind == "play":
+            v["play"] = x
         else:
             v["r_out"] = x * 1e-3
     v["d_large"] = D_S * v["ratio"]
@@ -93,6 +97,8 @@ def describe(v):
         v["p_kpa"], v["ratio"], 1e3 * R_IN, 1e3 * v["r_out"], v["n_particles"])
     if v["seed"] is not None:
         s += ", seed %d" % v["seed"]
+    if v["play"] is not None:
+        s += ", ring play %g $d_S$" % v["play"]
     return s
 
 
@@ -109,6 +115,8 @@ def shell(v):
         extra += ["--set", "Particles/Large diameter=%.6g" % v["d_large"]]
     if v["p_kpa"] != 10.0:
         extra += ["--set", "Loading/Confining pressure=%.6g" % (1e3 * v["p_kpa"])]
+    if v["play"] is not None:
+        extra += ["--set", "Annular/Top ring play=%.6g" % v["play"]]
     lines = ["n_particles=%d" % v["n_particles"],
              "outer_radius=%s" % ("%.6g" % v["r_out"]),
              "fit_outer_radius=%s" % ("%.6g" % (v["r_out"] - 0.5 * D_S)),
