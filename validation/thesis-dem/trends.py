@@ -87,7 +87,7 @@ for name in names:
     run["wall_s"] = t.get("wall")
     runs.append(run)
     eq41 = {}
-    res = (os.path.join(d, "results.csv") if free_rings else
+    res = (os.path.join(d, "results.csv") if name.startswith("free-rings/") else
            os.path.join(here, "results%s.csv" % ("-" + name if name else "")))
     if os.path.exists(res):
         for r in csv.DictReader(open(res)):
