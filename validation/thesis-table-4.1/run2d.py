@@ -71,10 +71,13 @@ suffix = "" if variant == "bottom-bottom" else "-" + variant
 prm = os.path.join(here, "fit-thesis-cell-bottom.prm")
 
 
-def fit(case, P, d, lam, start):
+def fit(case, P, d, lam, start, run_allowed=True):
     folder = os.path.join(args.output, variant, case)
     out = os.path.join(folder, "fit")
-    if not os.path.exists(os.path.join(out, "fit.json")) and args.tables_only:
+    # a case outside --cases is only tabulated (before, one that had failed
+    # was run again)
+    if not os.path.exists(os.path.join(out, "fit.json")) and (args.tables_only or
+                                                            not run_allowed):
         if not os.path.exists(os.path.join(folder, "run.json")):
             return None, {"message": "not run", "cpu_s": float("nan"), "wall_s": float("nan"),
                           "load_start": float("nan")}, []
@@ -147,7 +150,8 @@ for k, P in enumerate(sorted(table)):
                                                             ("hi", lam + err))
         for tag, l in tags:
             case = "P%d-ratio%g-%s" % (P, ratio, tag)
-            j, run, pts = fit(case, P, d, l * 1e-3, start)
+            j, run, pts = fit(case, P, d, l * 1e-3, start,
+                              run_allowed=not chosen or (P, ratio) in chosen)
             if j is None:
                 msg = run["message"]
                 if run.get("exit_code", 0) < 0 or not msg:
@@ -161,6 +165,7 @@ for k, P in enumerate(sorted(table)):
             res[tag] = dict(A=j["parameters"]["Nonlocal amplitude"]["value"],
                             ci=j["parameters"]["Nonlocal amplitude"]["ci95"],
                             xi=j["xi_over_d_at_1.1_mu_s"]["value"],
+                            xi_ci=j["xi_over_d_at_1.1_mu_s"]["ci95"],
                             rms=float(np.sqrt(np.mean(np.square(resid)))),
                             solves=j["forward_solves"],
                             newton=j["forward_solve_statistics"]["newton_iterations"], run=run)
@@ -189,9 +194,15 @@ for k, P in enumerate(sorted(table)):
             row[pre + "load"] = round(t["run"]["load_start"], 1) if "run" in t else ""
             row[pre + "failed"] = t.get("failed", "")
         row["A_ci95_low"], row["A_ci95_high"] = res.get("mid", {}).get("ci", (float("nan"),) * 2)
+        row["xi_over_d_ci95_low"], row["xi_over_d_ci95_high"] = res.get("mid", {}).get(
+            "xi_ci", (float("nan"),) * 2)
         row["xi_over_d_low"] = min(xi) if xi else float("nan")
         row["xi_over_d_high"] = max(xi) if xi else float("nan")
-        row["consistent_with_3p2"] = bool(xi) and min(xi) <= 3.6 and max(xi) >= 2.8
+        # consistent: the fits' xi/d (lambda -+ err where run) or the central
+        # fit's 95 % interval reach into 3.2 +- 0.4
+        lo = min(xi + [t["xi_ci"][0] for t in ok]) if xi else float("nan")
+        hi = max(xi + [t["xi_ci"][1] for t in ok]) if xi else float("nan")
+        row["consistent_with_3p2"] = bool(xi) and lo <= 3.6 and hi >= 2.8
         rows.append(row)
     axes[k].set_title("P = %d kPa (dashed: Eq. 4.1, solid: 2D NGF fit, %s line)" %
                       (P, args.line), fontsize=8)
@@ -215,7 +226,7 @@ def g(v, fmt):
 
 with open(os.path.join(here, "results-2d%s.md" % suffix), "w") as f:
     f.write("| P [kPa] | d_L/d_S | d [mm] | lambda [mm] | A (95 % of the fit) | A at lambda -+ err "
-            "| xi/d at 1.1 mu_s (range) | rms ln misfit | forward solves, Newton its, CPU [s] (wall [s], load) "
+            "| xi/d at 1.1 mu_s (95 % of the fit) [range of lambda -+ err] | rms ln misfit | forward solves, Newton its, CPU [s] (wall [s], load) "
             "| xi/d = 3.2 +- 0.4 overlaps |\n|---|---|---|---|---|---|---|---|---|---|\n")
     for r in rows:
         fails = "; ".join(("%s not run" if r[("" if t == "mid" else t + "_") + "failed"] == "not run"
@@ -224,14 +235,18 @@ with open(os.path.join(here, "results-2d%s.md" % suffix), "w") as f:
                                                     (t, r[("" if t == "mid" else t + "_") + "failed"]))
                           for t in ("mid", "lo", "hi")
                           if r[("" if t == "mid" else t + "_") + "failed"])
-        f.write("| %d | %g | %.2f | %.1f +- %.1f | %s (%s .. %s) | %s, %s | %s (%s .. %s) | %s | "
+        f.write("| %d | %g | %.2f | %.1f +- %.1f | %s (%s .. %s) | %s, %s | %s (%s .. %s) [%s .. %s] | %s | "
                 "%s, %s, %s (%s, %s) | %s |\n" % (
                     r["P_kPa"], r["size_ratio"], r["d_mm"], r["lambda_mm"], r["lambda_err_mm"],
                     g(r["A"], "%.3f"), g(r.get("A_ci95_low", float("nan")), "%.3f"),
                     g(r.get("A_ci95_high", float("nan")), "%.3f"),
                     g(r["lo_A"], "%.3f"), g(r["hi_A"], "%.3f"),
-                    g(r["xi_over_d"], "%.2f"), g(r["xi_over_d_low"], "%.2f"),
-                    g(r["xi_over_d_high"], "%.2f"), g(r["rms_ln_misfit"], "%.2f"),
+                    g(r["xi_over_d"], "%.2f"), g(r["xi_over_d_ci95_low"], "%.2f"),
+                    g(r["xi_over_d_ci95_high"], "%.2f"),
+                    g(r["xi_over_d_low"] if r["lo_A"] == r["lo_A"] or r["hi_A"] == r["hi_A"]
+                      else float("nan"), "%.2f"),
+                    g(r["xi_over_d_high"] if r["lo_A"] == r["lo_A"] or r["hi_A"] == r["hi_A"]
+                      else float("nan"), "%.2f"), g(r["rms_ln_misfit"], "%.2f"),
                     r["forward_solves"], r["newton_iterations"], r["cpu_s"], r["wall_s"], r["load"],
                     ("yes" if r["consistent_with_3p2"] else "no" if r["A"] == r["A"] else "-") +
                     ("; " + fails if fails else "")))
@@ -257,6 +272,8 @@ def cell(r, lo="A_low", hi="A_high"):
     a = "%.3f" % float(r["A"])
     if r.get(lo, "") not in ("", "nan") and r.get(hi, "") not in ("", "nan"):
         a += " (%.3f .. %.3f)" % (float(r[lo]), float(r[hi]))
+    elif r.get("A_ci95_low", "") not in ("", "nan"):
+        a += " (95 %%: %.3f .. %.3f)" % (float(r["A_ci95_low"]), float(r["A_ci95_high"]))
     a += ", xi/d %.2f" % float(r["xi_over_d"])
     if "rms_ln_misfit" in r:
         a += ", rms %.2f" % float(r["rms_ln_misfit"])
