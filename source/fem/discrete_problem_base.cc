@@ -322,8 +322,8 @@ namespace granulo::fem
     VectorType   exact_lift(current.size());
     for (unsigned int i = 0; i < current.size(); ++i)
       {
-        exact_lift[i]                = transferred_lift[i];
-        lift_index[i]                = 0;
+        exact_lift[i] = transferred_lift[i];
+        lift_index[i] = 0;
         if (is_log_fluidity(i))
           continue;
         double distance = std::numeric_limits<double>::infinity();
