@@ -873,13 +873,13 @@ namespace granulo::dem
     get.push_back([](const BinValues &v) { return v.mu_normal; });
     get.push_back([](const BinValues &v) { return v.N_1; });
     get.push_back([](const BinValues &v) { return v.N_2; });
-    // Mean displacement along the flow over the window, in mean diameters
-    // (a fit can drop bins whose grains did not move a diameter).
     names.insert(names.end(), {"phi_large", "c_large", "w_large", "w_small"});
     get.push_back([](const BinValues &v) { return v.phi_large; });
     get.push_back([](const BinValues &v) { return v.c_large; });
     get.push_back([](const BinValues &v) { return v.w_large; });
     get.push_back([](const BinValues &v) { return v.w_small; });
+    // Mean displacement along the flow over the window, in mean diameters
+    // (a fit can drop bins whose grains did not move a diameter).
     names.push_back("displacement");
     get.push_back([window_duration, mean_diameter](const BinValues &v) {
       return std::abs(v.velocity[0]) * window_duration / mean_diameter;

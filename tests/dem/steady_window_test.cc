@@ -10,9 +10,32 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <iostream>
 #include <omp.h>
+#include <sstream>
 
 using namespace granulo::dem;
+
+namespace
+{
+  /// Run @p prm like test::run and return what the run wrote to stderr.
+  std::string run_capturing_stderr(const RunParameters &prm, bool &done)
+  {
+    std::ostringstream err;
+    std::streambuf    *old = std::cerr.rdbuf(err.rdbuf());
+    try
+      {
+        done = test::run(prm);
+      }
+    catch (...)
+      {
+        std::cerr.rdbuf(old);
+        throw;
+      }
+    std::cerr.rdbuf(old);
+    return err.str();
+  }
+} // namespace
 
 // Least squares by hand: y = (1, 2, 4, 4, 4) at x = 0..4 has mean 3,
 // slope sum (x - 2)(y - 3) / sum (x - 2)^2 = 8/10 = 0.8, residuals
@@ -131,7 +154,10 @@ TEST(dem_steady_window, LeesEdwardsRunReachesHomogeneousShear)
   prm.time_series_interval = 100;
   prm.averaging_start    = 0;
   prm.n_bins             = 4;
-  ASSERT_TRUE(test::run(prm));
+  bool              done    = false;
+  const std::string err     = run_capturing_stderr(prm, done);
+  ASSERT_TRUE(done);
+  EXPECT_EQ(err.find("not steady"), std::string::npos) << err;
   const std::string file    = prm.output_directory + "/profile.csv";
   const auto        rate    = test::csv_column(file, "gamma_dot");
   const auto        sxy     = test::csv_column(file, "s_xy");
@@ -153,6 +179,30 @@ TEST(dem_steady_window, LeesEdwardsRunReachesHomogeneousShear)
   EXPECT_EQ(s["preparation_steps"], 20000);
   EXPECT_TRUE(s["window"]["steady"].get<bool>());
   EXPECT_NEAR(double(s["steady"]["P"]["mean"]), 1e4, 200);
+}
+
+// A run that is still compacting when it ends: 400 spheres from the loose
+// start (phi = 0.3), no preparation, 3,000 steps (0.27 strain units at
+// I = 0.1), the window from the start of the run. No tail of it is steady
+// (phi rises all along), so summary.json says window.steady = false, names
+// the drifting quantity, and the run warns on stderr with the drift and
+// what to do; the outputs are still written.
+TEST(dem_steady_window, UnsteadyWindowIsReportedAndWarnedAbout)
+{
+  auto prm            = test::small_simple_shear("unsteady");
+  prm.averaging_start = 0;
+  bool              done = false;
+  const std::string err  = run_capturing_stderr(prm, done);
+  ASSERT_TRUE(done);
+  const auto s = test::summary(prm);
+  ASSERT_TRUE(s["window"]["tested"].get<bool>());
+  EXPECT_FALSE(s["window"]["steady"].get<bool>());
+  EXPECT_FALSE(s["window"]["phi"]["steady"].get<bool>());
+  EXPECT_GT(std::abs(double(s["window"]["phi"]["drift"])), 2 * double(s["window"]["phi"]["error"]));
+  EXPECT_NE(err.find("granulo dem: warning: the averaging window"), std::string::npos) << err;
+  EXPECT_NE(err.find("is not steady: phi drifts by"), std::string::npos) << err;
+  EXPECT_NE(err.find("run longer"), std::string::npos) << err;
+  EXPECT_TRUE(std::filesystem::exists(prm.output_directory + "/profile.csv"));
 }
 
 // What a wall reports, on a hand-made state: a grain (d = 2 mm, frictionless)

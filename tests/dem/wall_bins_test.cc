@@ -79,3 +79,46 @@ TEST(dem_wall_bins, AnnulusBinsRunBetweenTheCylinderSurfaces)
   std::tie(lo, hi) = profile_bounds(s);
   EXPECT_NEAR(hi, s.sim.walls[1].radius - rw, 1e-12);
 }
+
+// profile.csv's `displacement`: each bin's mean displacement along the flow
+// over the averaging window in mean diameters, |v_flow| T / d. Two bins, two
+// segments (one block each) of one sample: bin 0 moves at -0.01 m/s, bin 1
+// at 0.03 m/s along the flow; over a window of T = 0.5 s with d = 2 mm
+// that is 0.01 * 0.5 / 0.002 = 2.5 and 0.03 * 0.5 / 0.002 = 7.5 diameters
+// (with no error: both blocks move alike). In the annulus the flow is
+// theta: the same numbers from v_theta.
+TEST(dem_wall_bins, DisplacementOverTheWindowInDiameters)
+{
+  for (const bool cylindrical : {false, true})
+    {
+      ProfileAccumulator acc(2, 2, 2);
+      std::vector<BinSums> sample(2);
+      const double         v[2] = {-0.01, 0.03};
+      for (int k = 0; k < 2; ++k)
+        {
+          BinSums &b    = sample[k];
+          b.samples     = 1;
+          b.lo          = 0.02 + 0.002 * k;
+          b.hi          = b.lo + 0.002;
+          b.bin_volume  = 1e-6;
+          b.solid_volume = 0.6e-6;
+          b.mass        = 2;
+          b.momentum[0] = 2 * v[k];
+          for (int a = 0; a < 3; ++a)
+            b.contact[a][a] = 1e-6 * 1e3;
+        }
+      acc.add(0, sample);
+      acc.add(1, sample);
+      const ProfileGeometry geometry{cylindrical, 1, 0, 0, 0};
+      const std::string     file =
+        test::scratch(cylindrical ? "displacement-annulus.csv" : "displacement-slab.csv");
+      acc.write_csv(file, geometry, 0.002, 2500, 0, 0.5);
+      const auto disp     = test::csv_column(file, "displacement");
+      const auto disp_err = test::csv_column(file, "displacement_err");
+      ASSERT_EQ(disp.size(), 2u) << cylindrical;
+      EXPECT_NEAR(disp[0], 2.5, 1e-12) << cylindrical;
+      EXPECT_NEAR(disp[1], 7.5, 1e-12) << cylindrical;
+      EXPECT_NEAR(disp_err[0], 0, 1e-12);
+      EXPECT_NEAR(disp_err[1], 0, 1e-12);
+    }
+}
