@@ -244,3 +244,59 @@ TEST(dem_steady_window, WallStressAndSlipOfAHandMadeContact)
   EXPECT_NEAR(w[0].grain_momentum / w[0].grain_mass, 0.1, 1e-15);
   EXPECT_NEAR((w[0].wall_momentum - w[0].grain_momentum) / w[0].grain_mass, 0.2, 1e-15);
 }
+
+// The annulus: a wall sphere (d = 2 mm) of the inner cylinder, centre at
+// r = 20 mm on the x axis, the cylinder turning at 5 rad/s (the sphere at
+// (0, 0.1, 0) m/s), and a frictionless grain (d = 2 mm) 0.1 mm into it at
+// 30 degrees from the radius: centre (20 + 1.9 cos 30, 1.9 sin 30, 0) mm.
+// The grain moves with the wall sphere plus 0.05 m/s along the tangent of
+// the contact (no normal approach), so the only force is k_n delta = 10 N
+// along the line of centres n = (cos 30, sin 30, 0). On the wall -10 n:
+// torque about the axis x F_y - y F_x = 0.02 * (-10 sin 30) = -0.1 N m,
+// radial force 10 cos 30 = 8.660 N away from the grains (outward normal of
+// the grains' side: towards the axis), flow (theta = y there) force -5 N;
+// surface one sphere radius out, r = 21 mm, lever arm the surface radius,
+// area 2 pi r times the height. The grain's theta velocity is its velocity
+// along (-sin phi, cos phi) at its polar angle phi, the wall's there
+// 5 rad/s times the grain's radius.
+TEST(dem_steady_window, AnnulusWallTorqueOfAHandMadeContact)
+{
+  Scene s;
+  s.type                  = SceneType::annular;
+  s.geometry              = {true, 1, 0, 0, 0};
+  s.bin_span              = 0.01;
+  auto &sim               = s.sim;
+  sim.box.periodic        = {{false, false, false}};
+  sim.box.lo              = {-0.05, -0.05, -0.01};
+  sim.box.length          = {0.1, 0.1, 0.02};
+  sim.contact.model       = ContactModel::thesis;
+  sim.contact.normal_stiffness     = 1e5;
+  sim.contact.tangential_stiffness = 2.0 / 7.0 * 1e5;
+  sim.contact.friction    = 0;
+  sim.contact.restitution = 0.7;
+  sim.walls.resize(1);
+  sim.walls[0].motion           = WallGroup::Motion::rotating;
+  sim.walls[0].angular_velocity = 5;
+  s.inner_wall                  = 0;
+  const double alpha = M_PI / 6, u = 0.05;
+  const Vec3   grain{0.02 + 0.0019 * std::cos(alpha), 0.0019 * std::sin(alpha), 0};
+  const Vec3   v_grain{-u * std::sin(alpha), 0.1 + u * std::cos(alpha), 0};
+  sim.particles.add({0.02, 0, 0}, 0.002, 2500, 2, 0, {0, 0.1, 0});
+  sim.particles.add(grain, 0.002, 2500, 1, free_particle, v_grain);
+  omp_set_num_threads(1);
+  sim.initialize(0.0002);
+  const auto w = sample_walls(s);
+  ASSERT_EQ(w.size(), 1u);
+  EXPECT_NEAR(w[0].torque, -0.1, 1e-12);
+  EXPECT_NEAR(w[0].normal_force, 10 * std::cos(alpha), 1e-9);
+  EXPECT_NEAR(w[0].flow_force, -10 * std::sin(alpha), 1e-9);
+  EXPECT_NEAR(w[0].surface, 0.021, 1e-15);
+  EXPECT_NEAR(w[0].arm, 0.021, 1e-15);
+  EXPECT_NEAR(w[0].area, 2 * M_PI * 0.021 * 0.01, 1e-15);
+  EXPECT_EQ(w[0].grains, 1);
+  const double phi     = std::atan2(grain.y, grain.x);
+  const double v_theta = -v_grain.x * std::sin(phi) + v_grain.y * std::cos(phi);
+  const double r_grain = std::hypot(grain.x, grain.y);
+  EXPECT_NEAR(w[0].grain_momentum / w[0].grain_mass, v_theta, 1e-14);
+  EXPECT_NEAR(w[0].wall_momentum / w[0].grain_mass, 5 * r_grain, 1e-14);
+}
