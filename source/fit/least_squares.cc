@@ -108,6 +108,31 @@ namespace granulo::fit
       double                     last_good_norm = 1.;
     };
 
+    // Eigen's LevenbergMarquardt keeps its trust radius (MINPACK's delta)
+    // private and offers no setter, and LevenbergMarquardt::minimizeOneStep
+    // doubles it after every step that went as predicted. To bound every
+    // step, solve_least_squares lowers it between steps, through a pointer
+    // to the member taken in an explicit instantiation (where access
+    // checking does not apply, [temp.spec.general]): the standard idiom for
+    // a private member of a library class, and a compile error, not a
+    // silent change, should Eigen rename it.
+    using LM = Eigen::LevenbergMarquardt<Functor>;
+    struct TrustRadius
+    {
+      using type = LM::RealScalar LM::*;
+      friend type member(TrustRadius);
+    };
+    template <typename Tag, typename Tag::type pointer>
+    struct ExposeMember
+    {
+      friend typename Tag::type member(Tag) { return pointer; }
+    };
+    template struct ExposeMember<TrustRadius, &LM::m_delta>;
+
+    /// MINPACK's lmpar accepts a step whose scaled length is within 10 % of
+    /// the trust radius: the radius that keeps every step within @p bound.
+    double radius_for_step_bound(const double bound) { return bound / 1.1; }
+
     std::string status_name(const Eigen::LevenbergMarquardtSpace::Status s)
     {
       using namespace Eigen::LevenbergMarquardtSpace;
@@ -148,19 +173,19 @@ namespace granulo::fit
     for (unsigned int k = 0; k < n; ++k)
       x[k] = problem.log_scale[k] ? std::log(problem.start[k]) : problem.start[k];
 
-    Eigen::LevenbergMarquardt<Functor> lm(functor);
-    if (problem.initial_step_bound > 0)
+    LM lm(functor);
+    if (problem.step_bound > 0)
       {
         // MINPACK's first trust radius is factor |D x0|: D in natural units
         // (1 per e-fold, 1 per |start|), and the factor that makes it the
-        // bound
+        // bound's radius; later radii are capped after every step (below)
         lm.setExternalScaling(true);
         lm.diag().resize(n);
         for (unsigned int k = 0; k < n; ++k)
           lm.diag()[k] = problem.log_scale[k] ? 1. : 1. / std::max(std::abs(problem.start[k]), 1e-12);
         const double scaled_start = lm.diag().cwiseProduct(x).stableNorm();
-        lm.setFactor(scaled_start > 0 ? problem.initial_step_bound / scaled_start :
-                                        problem.initial_step_bound);
+        const double radius       = radius_for_step_bound(problem.step_bound);
+        lm.setFactor(scaled_start > 0 ? radius / scaled_start : radius);
       }
     lm.setMaxfev(problem.max_evaluations);
     lm.setXtol(1e-6);
@@ -175,6 +200,13 @@ namespace granulo::fit
         {
           const Eigen::VectorXd before = x;
           status                       = lm.minimizeOneStep(x);
+          // the next step within the bound too: minimizeOneStep set the
+          // radius to twice this step if it went as predicted
+          if (problem.step_bound > 0)
+            {
+              double &radius = lm.*member(TrustRadius());
+              radius         = std::min(radius, radius_for_step_bound(problem.step_bound));
+            }
           if (status == Running && problem.step_tolerance_in_standard_errors > 0 &&
               lm.lm_param() == 0. && problem.n_residuals > n)
             {

@@ -234,12 +234,13 @@ namespace granulo::fit
         }
       problem.n_residuals     = fitted.size();
       problem.max_evaluations = fit.max_forward_solves;
-      // The first step at most one e-fold of A (or |start| of a linear
+      // Every step at most one e-fold of A (or |start| of a linear
       // parameter): MINPACK's own first trust radius let the Gauss-Newton
       // step of the 2D thesis cell go from A = 0.48 to the bound 1e-3 (a
       // failed forward solve of 200 Newton iterations, 83 s) before
-      // shortening it.
-      problem.initial_step_bound = 1.;
+      // shortening it, and its radius doubles after each step that goes as
+      // predicted, so a later step could do the same.
+      problem.step_bound = 1.;
       // Converged when a Gauss-Newton step moves every parameter by less
       // than 5 % of its standard error (the optimum is then within about
       // 3 % of it): in the 2D thesis cell (rms ln misfit ~2.4, the data are

@@ -196,9 +196,10 @@ TEST(ProfileFit, RecoversExtremeAmplitudesFromDefaultStart)
 
 // The progress log on stderr: a header, then one line per forward solve
 // with the evaluation number, why, the value of A, the start, Newton
-// iterations, misfit and time; the first from the start A = 0.48, the first
-// step at most one e-fold of A away (the Gauss-Newton step towards
-// A = 0.05 is longer: ln(0.48/0.05) = 2.26), the last at the fitted A.
+// iterations, misfit and time; the first from the start A = 0.48, every
+// step at most one e-fold of A away from the point of its Jacobian (the
+// way to A = 0.05 is longer: ln(0.48/0.05) = 2.26 e-folds), the last at
+// the fitted A.
 TEST(ProfileFit, ProgressLogOnStderr)
 {
   const auto file = synthetic_profile(0.05, 0., 1);
@@ -236,10 +237,19 @@ TEST(ProfileFit, ProgressLogOnStderr)
   ASSERT_EQ(evaluations.size() + forward_lines, out.forward_solves) << log;
   EXPECT_EQ(evaluations.front().first, "start");
   EXPECT_DOUBLE_EQ(evaluations.front().second, 0.48);
-  const auto step = std::find_if(evaluations.begin(), evaluations.end(),
-                                 [](const auto &e) { return e.first == "step"; });
-  ASSERT_NE(step, evaluations.end());
-  EXPECT_LE(std::abs(std::log(step->second / 0.48)), 1.1) << step->second;
+  double       base  = 0;
+  unsigned int steps = 0;
+  for (const auto &[why, A] : evaluations)
+    {
+      if (why == "Jacobian")
+        base = A;
+      if (why != "step")
+        continue;
+      ++steps;
+      ASSERT_GT(base, 0.) << "a step before its Jacobian";
+      EXPECT_LE(std::abs(std::log(A / base)), 1. + 1e-9) << "from " << base << " to " << A;
+    }
+  EXPECT_GE(steps, 3u) << log;
   EXPECT_EQ(evaluations.back().first, "optimum");
   EXPECT_NEAR(evaluations.back().second, out.fits[0].values[0], 1e-8 * out.fits[0].values[0]);
   EXPECT_NEAR(out.fits[0].values[0], 0.05, 1e-4 * 0.05);

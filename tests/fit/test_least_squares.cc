@@ -102,11 +102,12 @@ TEST(LeastSquares, EvaluationLogReportsFailures)
   EXPECT_GT(failed, 0u);
 }
 
-// The first step bound (LeastSquaresProblem::initial_step_bound, in e-folds
-// of a log-scale parameter). From a = 0.5 the Gauss-Newton step in ln a of
-// the proportional model is (2 - 0.5)/0.5 = 3 e-folds (to 0.5 e^3 = 10.04),
-// and MINPACK's own first trust radius takes it whole; a bound of 1 keeps
-// the first step within one e-fold (0.5 e = 1.359, to 10 %), and the fit still
+// The step bound (LeastSquaresProblem::step_bound, in e-folds of a
+// log-scale parameter), first step. From a = 0.5 the Gauss-Newton step in
+// ln a of the proportional model is (2 - 0.5)/0.5 = 3 e-folds (to 0.5 e^3 =
+// 10.04), and MINPACK's own first trust radius takes it whole; a bound of 1
+// keeps the first step within one e-fold (MINPACK's lmpar puts it within
+// 10 % of the radius, bound / 1.1: 0.82 - 1 e-fold), and the fit still
 // reaches a = 2. (A profile fit in the 2D thesis cell went from A = 0.48 to
 // the bound 1e-3 in its first step: a failed forward solve of 83 s.)
 TEST(LeastSquares, InitialStepBound)
@@ -115,7 +116,7 @@ TEST(LeastSquares, InitialStepBound)
     {
       std::vector<double> t, y;
       auto                problem = proportional(t, y);
-      problem.initial_step_bound  = bound;
+      problem.step_bound          = bound;
       std::vector<double> steps;
       problem.on_evaluation = [&](const fit::EvaluationRecord &e) {
         if (e.purpose == "step")
@@ -125,15 +126,82 @@ TEST(LeastSquares, InitialStepBound)
       ASSERT_TRUE(result.converged) << result.status;
       EXPECT_NEAR(result.values[0], 2., 1e-8) << bound;
       ASSERT_FALSE(steps.empty());
-      // (MINPACK's lmpar puts a bounded step within 10 % of the bound)
       if (bound == 0.)
         EXPECT_NEAR(steps[0], 0.5 * std::exp(3.), 1e-5 * steps[0]) // (finite-difference Jacobian)
           << "MINPACK's own first step";
       else
         {
-          EXPECT_LE(std::log(steps[0] / 0.5), 1.1) << "the bounded first step " << steps[0];
-          EXPECT_GE(std::log(steps[0] / 0.5), 0.9) << "the bounded first step " << steps[0];
+          EXPECT_LE(std::log(steps[0] / 0.5), 1. + 1e-9) << "the bounded first step " << steps[0];
+          EXPECT_GE(std::log(steps[0] / 0.5), 0.8) << "the bounded first step " << steps[0];
         }
+    }
+}
+
+// The step bound, every step. y_i = a t_i + b, t_i = 1 .. 10, with a = 200,
+// b = 5 exactly; a fitted in ln a from 0.5 (6 e-folds away), b linearly
+// from 1 (4 units of |start| away), a bounded to [1e-3, 300]. MINPACK
+// doubles its trust radius after every step that goes as predicted, so
+// with only the first step bounded the later ones grow: a = 0.5, 1.31,
+// 9.5 (2 e-folds), then a trial of 4 e-folds, to 521 before the bound (the
+// linearised step in ln a from a ~ 10 towards 200 is (200 - a)/a = 20
+// e-folds), i.e. to the bound a = 300. With step_bound = 1 every trial
+// step, measured from the point whose Jacobian it came from, is at most 1
+// in the scaled norm sqrt(d ln a^2 + (d b / |b_start|)^2), no evaluation
+// reaches a bound, and the fit still ends at the exact a, b. (With
+// MINPACK's own radius the first step already clips at the bound and the
+// fit fails there: a singular Jacobian.)
+TEST(LeastSquares, EveryStepBound)
+{
+  std::vector<double> t, y;
+  for (int i = 1; i <= 10; ++i)
+    {
+      t.push_back(i);
+      y.push_back(200. * i + 5.);
+    }
+  for (const double bound : {0., 1.})
+    {
+      fit::LeastSquaresProblem p;
+      p.names       = {"a", "b"};
+      p.start       = {0.5, 1.};
+      p.log_scale   = {true, false};
+      p.lower       = {1e-3, -1e6};
+      p.upper       = {300., 1e6};
+      p.n_residuals = t.size();
+      p.residuals   = [&](const std::vector<double> &q, std::vector<double> &r) {
+        for (std::size_t i = 0; i < t.size(); ++i)
+          r[i] = q[0] * t[i] + q[1] - y[i];
+        return true;
+      };
+      p.max_evaluations = 400;
+      p.step_bound      = bound;
+      std::vector<double> base;
+      double              longest = 0, largest_a = 0;
+      unsigned int        steps   = 0;
+      p.on_evaluation = [&](const fit::EvaluationRecord &e) {
+        largest_a = std::max(largest_a, e.values[0]);
+        if (e.purpose == "Jacobian")
+          base = e.values;
+        if (e.purpose != "step")
+          return;
+        ASSERT_EQ(base.size(), 2u);
+        const double length = std::hypot(std::log(e.values[0] / base[0]), e.values[1] - base[1]);
+        longest             = std::max(longest, length);
+        ++steps;
+      };
+      const auto result = fit::solve_least_squares(p, "test");
+      if (bound == 0.)
+        {
+          // MINPACK's own first step (to a = 1e4) clips at the bound, where
+          // the Jacobian column of a is 0
+          EXPECT_EQ(largest_a, 300.) << "MINPACK's own radius";
+          continue;
+        }
+      ASSERT_TRUE(result.converged) << result.status;
+      EXPECT_NEAR(result.values[0], 200., 1e-6 * 200.);
+      EXPECT_NEAR(result.values[1], 5., 1e-4);
+      EXPECT_LE(longest, bound * (1. + 1e-9)) << "every step within the bound";
+      EXPECT_LT(largest_a, 300.) << "no evaluation at the bound";
+      EXPECT_GE(steps, 6u) << "6 e-folds of a in steps of at most one";
     }
 }
 
@@ -206,8 +274,10 @@ TEST(LeastSquares, StopsWithinOnePercentOfTheStandardError)
       // the interval is the Jacobian's at the optimum either way
       EXPECT_NEAR(result.parameters[0].standard_error, sigma, 0.01 * sigma) << tolerance;
       if (tolerance > 0)
-        EXPECT_NE(result.status.find("less than 0.01 of its standard error"), std::string::npos)
-          << result.status;
+        {
+          EXPECT_NE(result.status.find("less than 0.01 of its standard error"), std::string::npos)
+            << result.status;
+        }
       evaluations[tolerance] = result.evaluations;
     }
   EXPECT_LT(evaluations[0.01], evaluations[0.]);

@@ -43,13 +43,18 @@ namespace granulo::fit
     unsigned int max_evaluations = 200;
     /// Forward-difference step in the fit variable (ln p or p).
     double       difference_step = 1e-6;
-    /// Largest first step of Levenberg-Marquardt in the fit variables,
-    /// measured in e-folds (ln p) for log-scale parameters and in units of
-    /// |start| for the others (the scaling of the trust region is then
-    /// fixed to these units); 0: MINPACK's own, 100 times the scaled start,
-    /// which lets the first step be the whole Gauss-Newton step, however
-    /// long, and clip at a bound.
-    double       initial_step_bound = 0;
+    /// Largest step of Levenberg-Marquardt in the fit variables, the first
+    /// and every later one, measured in e-folds (ln p) for log-scale
+    /// parameters and in units of |start| for the others (the Euclidean
+    /// norm over the parameters in these units; the scaling of the trust
+    /// region is then fixed to them): the trust radius is kept at or below
+    /// step_bound / 1.1 (MINPACK's lmpar accepts a step within 10 % of the
+    /// radius). 0: MINPACK's own radius, 100 times the scaled start at
+    /// first (the first step is then the whole Gauss-Newton step, however
+    /// long, and clips at a bound) and twice the last step after every
+    /// step that went as predicted, so that a run of good steps doubles it
+    /// each time and a later step can again jump to a bound.
+    double       step_bound = 0;
     /// Stop, converged, when an accepted Gauss-Newton step (one that the
     /// trust region did not shorten) moves every fit variable by less than
     /// this many of its standard errors (from the step's Jacobian and the
