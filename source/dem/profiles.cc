@@ -156,7 +156,11 @@ namespace granulo::dem
     const bool             grid = n_z > 1;
     std::vector<BinSums>   bins(static_cast<std::size_t>(n_bins) * n_z);
     const double           width = (hi - lo) / n_bins;
-    const auto [z_lo, z_hi]      = grid ? profile_z_bounds(scene) : std::pair<double, double>{0, 0};
+    // The plates' surfaces of the bottom-driven annulus (also without a
+    // grid: the bins then span the height between them).
+    const bool plates = !scene.wall_normal_axis.empty();
+    const auto [z_lo, z_hi] =
+      grid || plates ? profile_z_bounds(scene) : std::pair<double, double>{0, 0};
     const double           z_width = (z_hi - z_lo) / n_z;
     for (unsigned int kz = 0; kz < n_z; ++kz)
       for (unsigned int k = 0; k < n_bins; ++k)
@@ -292,7 +296,40 @@ namespace granulo::dem
           }
       }
 
-    // Contact stress of one contact at its contact point.
+    // Fraction of the branch vector of a contact between grain `grain` and
+    // wall sphere `wall` that lies beyond the wall's surface, i.e. inside
+    // the bins (they start at the surfaces): along the wall's normal axis
+    // (the gradient, or z for the plates of the bottom-driven annulus),
+    // (c_grain - surface) / (c_grain - c_wall), clamped to [0, 1]. The
+    // part from the wall sphere's centre to the surface lies outside every
+    // bin and must not count in the end bin's stress (the box-kernel
+    // coarse graining: a contact adds f (x) d times the fraction of d inside
+    // the region); counted whole, it raised the end bins' normal stress by
+    // about the wall's normal stress times its sphere radius over the bin
+    // width (+17 % in 6 mm bins, +60-70 % in 1.8 mm bins).
+    auto inside_fraction = [&](std::uint32_t grain, std::uint32_t wall) {
+      const auto group = static_cast<std::size_t>(p.wall_group[wall]);
+      const int  axis  = group < scene.wall_normal_axis.size() ? scene.wall_normal_axis[group] : 1;
+      double     c_grain, c_wall;
+      if (axis == 2)
+        {
+          c_grain = p.position[grain].z;
+          c_wall  = p.position[wall].z;
+        }
+      else
+        {
+          basis_at(g, p.position[grain], c_grain);
+          basis_at(g, p.position[wall], c_wall);
+        }
+      const double lower = axis == 2 ? z_lo : lo, upper = axis == 2 ? z_hi : hi;
+      const double surface = c_wall < c_grain ? lower : upper;
+      if (c_grain == c_wall)
+        return 0.0;
+      return std::clamp((c_grain - surface) / (c_grain - c_wall), 0.0, 1.0);
+    };
+
+    // Contact stress of one contact at its contact point (a grain-wall
+    // contact with the part of its branch vector inside the bins).
     auto add_contact = [&](std::uint32_t i, std::uint32_t j, const Vec3 &f, const Vec3 &d) {
       const double ri = p.radius[i], rj = p.radius[j];
       const Vec3   xc = p.position[i] - d * (ri / (ri + rj));
@@ -301,11 +338,14 @@ namespace granulo::dem
       const int    k     = bin_of(c);
       if (k < 0)
         return;
+      double weight = 1;
+      if (!fold && p.is_free(i) != p.is_free(j))
+        weight = p.is_free(i) ? inside_fraction(i, j) : inside_fraction(j, i);
       auto      &b  = bins[static_cast<std::size_t>(layer_of(xc.z)) * n_bins + k];
       const Vec3 fl = basis.to_local(f), dl = basis.to_local(d);
       for (int a = 0; a < 3; ++a)
         for (int e = 0; e < 3; ++e)
-          b.contact[a][e] += fl[a] * dl[e];
+          b.contact[a][e] += weight * fl[a] * dl[e];
     };
     if (scene.has_dump_contacts)
       {

@@ -122,3 +122,48 @@ TEST(dem_wall_bins, DisplacementOverTheWindowInDiameters)
       EXPECT_NEAR(disp_err[1], 0, 1e-12);
     }
 }
+
+// A grain-wall contact counts in the end bin with the part of its branch
+// vector beyond the wall surface only. One column, periodic in x and z
+// (8 mm): wall spheres (d = 2 mm) at y = 0 and 10 mm (surfaces 1 and
+// 9 mm), grain A at y = 1.9 mm (0.1 mm into the bottom sphere), grain B at
+// 3.8 mm (0.1 mm into A), frictionless and at rest: each contact carries
+// k_n delta = 10 N along y. Both contact points lie in bin 0 (1-3 mm). The
+// wall contact's branch runs from y = 0 to 1.9 mm, of which 0.9 mm lies
+// beyond the surface: 10 N * 0.9 mm = 0.009 N m; the grain contact counts
+// whole, 10 N * 1.9 mm = 0.019 N m; together 0.028 N m (0.038 counted
+// whole). Bin 1 holds no contact.
+TEST(dem_wall_bins, WallContactCountsItsBranchBeyondTheWallSurface)
+{
+  omp_set_num_threads(1);
+  Scene s;
+  s.type         = SceneType::plane_shear_gravity;
+  s.geometry     = {false, 1, 0, 0, 0};
+  const double d = 0.002, L = 0.008;
+  s.bin_span     = L * L;
+  auto &sim      = s.sim;
+  sim.box.periodic = {{true, false, true}};
+  sim.box.lo       = {0, -0.002, 0};
+  sim.box.length   = {L, 0.014, L};
+  sim.contact.model                = ContactModel::thesis;
+  sim.contact.normal_stiffness     = 1e5;
+  sim.contact.tangential_stiffness = 2.0 / 7.0 * 1e5;
+  sim.contact.restitution          = 0.7;
+  sim.contact.friction             = 0;
+  sim.walls.resize(2);
+  s.bottom_wall = 0;
+  s.top_wall    = 1;
+  sim.particles.add({0.001, 0, 0.001}, d, 2500, 2, 0);
+  sim.particles.add({0.001, 0.010, 0.001}, d, 2500, 2, 1);
+  sim.particles.add({0.001, 0.0019, 0.001}, d, 2500, 1, free_particle);
+  sim.particles.add({0.001, 0.0038, 0.001}, d, 2500, 1, free_particle);
+  sim.initialize(0.1 * d);
+  const auto [lo, hi] = profile_bounds(s);
+  ASSERT_NEAR(lo, 0.001, 1e-15);
+  ASSERT_NEAR(hi, 0.009, 1e-15);
+  const auto bins = sample_bins(s, 4, lo, hi);
+  ASSERT_EQ(bins.size(), 4u);
+  EXPECT_NEAR(std::abs(bins[0].contact[1][1]), 0.028, 1e-12);
+  EXPECT_NEAR(bins[0].contact[0][0], 0, 1e-15);
+  EXPECT_NEAR(bins[1].contact[1][1], 0, 1e-15);
+}
