@@ -296,40 +296,35 @@ namespace granulo::dem
           }
       }
 
-    // Fraction of the branch vector of a contact between grain `grain` and
-    // wall sphere `wall` that lies beyond the wall's surface, i.e. inside
-    // the bins (they start at the surfaces): along the wall's normal axis
-    // (the gradient, or z for the plates of the bottom-driven annulus),
-    // (c_grain - surface) / (c_grain - c_wall), clamped to [0, 1]. The
-    // part from the wall sphere's centre to the surface lies outside every
-    // bin and must not count in the end bin's stress (the box-kernel
+    // Fraction of a contact's branch vector (centre to centre) inside the
+    // bins: along the gradient between lo and hi (walled scenes; the bins
+    // start at the walls' surfaces) times, for the plates of the
+    // bottom-driven annulus, along z between their surfaces. The box-kernel
     // coarse graining: a contact adds f (x) d times the fraction of d inside
-    // the region); counted whole, it raised the end bins' normal stress by
-    // about the wall's normal stress times its sphere radius over the bin
-    // width (+17 % in 6 mm bins, +60-70 % in 1.8 mm bins).
-    auto inside_fraction = [&](std::uint32_t grain, std::uint32_t wall) {
-      const auto group = static_cast<std::size_t>(p.wall_group[wall]);
-      const int  axis  = group < scene.wall_normal_axis.size() ? scene.wall_normal_axis[group] : 1;
-      double     c_grain, c_wall;
-      if (axis == 2)
-        {
-          c_grain = p.position[grain].z;
-          c_wall  = p.position[wall].z;
-        }
-      else
-        {
-          basis_at(g, p.position[grain], c_grain);
-          basis_at(g, p.position[wall], c_wall);
-        }
-      const double lower = axis == 2 ? z_lo : lo, upper = axis == 2 ? z_hi : hi;
-      const double surface = c_wall < c_grain ? lower : upper;
-      if (c_grain == c_wall)
-        return 0.0;
-      return std::clamp((c_grain - surface) / (c_grain - c_wall), 0.0, 1.0);
+    // the region. A contact between a grain and a wall sphere thus counts
+    // from the wall surface to the grain's centre only (the rest lies in the
+    // wall); counted whole it raised the end bins' normal stress by about the
+    // wall's normal stress times its sphere radius over the bin width
+    // (+17 % in 6 mm bins, +60-70 % in 1.8 mm bins). Grains whose centres
+    // sit between a wall's sphere centres and its surface count likewise.
+    auto clipped = [](double a, double b, double lower, double upper) {
+      const double lo_ab = std::min(a, b), hi_ab = std::max(a, b);
+      if (hi_ab <= lo_ab)
+        return lo_ab >= lower && lo_ab <= upper ? 1.0 : 0.0;
+      return std::max(0.0, std::min(hi_ab, upper) - std::max(lo_ab, lower)) / (hi_ab - lo_ab);
+    };
+    auto inside_fraction = [&](std::uint32_t i, std::uint32_t j) {
+      double ci, cj;
+      basis_at(g, p.position[i], ci);
+      basis_at(g, p.position[j], cj);
+      double w = clipped(ci, cj, lo, hi);
+      if (plates)
+        w *= clipped(p.position[i].z, p.position[j].z, z_lo, z_hi);
+      return w;
     };
 
-    // Contact stress of one contact at its contact point (a grain-wall
-    // contact with the part of its branch vector inside the bins).
+    // Contact stress of one contact at its contact point, with the part of
+    // its branch vector inside the bins.
     auto add_contact = [&](std::uint32_t i, std::uint32_t j, const Vec3 &f, const Vec3 &d) {
       const double ri = p.radius[i], rj = p.radius[j];
       const Vec3   xc = p.position[i] - d * (ri / (ri + rj));
@@ -338,9 +333,7 @@ namespace granulo::dem
       const int    k     = bin_of(c);
       if (k < 0)
         return;
-      double weight = 1;
-      if (!fold && p.is_free(i) != p.is_free(j))
-        weight = p.is_free(i) ? inside_fraction(i, j) : inside_fraction(j, i);
+      const double weight = fold ? 1.0 : inside_fraction(i, j);
       auto      &b  = bins[static_cast<std::size_t>(layer_of(xc.z)) * n_bins + k];
       const Vec3 fl = basis.to_local(f), dl = basis.to_local(d);
       for (int a = 0; a < 3; ++a)
