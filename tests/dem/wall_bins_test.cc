@@ -167,3 +167,55 @@ TEST(dem_wall_bins, WallContactCountsItsBranchBeyondTheWallSurface)
   EXPECT_NEAR(bins[0].contact[0][0], 0, 1e-15);
   EXPECT_NEAR(bins[1].contact[1][1], 0, 1e-15);
 }
+
+// The same along z for the plates of the bottom-driven annulus, on a
+// (r, z) grid of 4 x 4 bins: cylinder spheres (d = 2 mm, one each) at
+// r = 20 and 30 mm (surfaces 21 and 29 mm), a bottom-plate sphere at
+// z = 0 and a top-plate sphere at z = 10 mm (surfaces 1 and 9 mm), both at
+// r = 24.5 mm, and a frictionless grain at rest 0.1 mm into the bottom
+// sphere (z = 1.9 mm): 10 N along z, the contact point in bin (k_z = 0,
+// k_r = 1); of its branch (z = 0 .. 1.9 mm) 0.9 mm lies above the plate's
+// surface: sigma_zz V = 10 N * 0.9 mm = 0.009 N m (0.019 counted whole).
+TEST(dem_wall_bins, PlateContactCountsItsBranchAboveThePlateSurface)
+{
+  omp_set_num_threads(1);
+  Scene s;
+  s.type             = SceneType::annular_bottom;
+  s.geometry         = {true, 1, 0, 0, 0, 0, 4};
+  s.inner_wall       = 0;
+  s.outer_wall       = 1;
+  s.bottom_wall      = 2;
+  s.top_wall         = 3;
+  s.wall_normal_axis = {1, 1, 2, 2};
+  auto &sim          = s.sim;
+  sim.box.periodic   = {{false, false, false}};
+  sim.box.lo         = {-0.04, -0.04, -0.005};
+  sim.box.length     = {0.08, 0.08, 0.02};
+  sim.contact.model                = ContactModel::thesis;
+  sim.contact.normal_stiffness     = 1e5;
+  sim.contact.tangential_stiffness = 2.0 / 7.0 * 1e5;
+  sim.contact.restitution          = 0.7;
+  sim.contact.friction             = 0;
+  sim.walls.resize(4);
+  sim.walls[0].radius = 0.02;
+  sim.walls[1].radius = 0.03;
+  const double d = 0.002;
+  sim.particles.add({0.02, 0, 0.005}, d, 2500, 2, 0);
+  sim.particles.add({0.03, 0, 0.005}, d, 2500, 2, 1);
+  sim.particles.add({0.0245, 0, 0}, d, 2500, 2, 2);
+  sim.particles.add({0.0245, 0, 0.010}, d, 2500, 2, 3);
+  sim.particles.add({0.0245, 0, 0.0019}, d, 2500, 1, free_particle);
+  sim.initialize(0.1 * d);
+  const auto [r_lo, r_hi] = profile_bounds(s);
+  const auto [z_lo, z_hi] = profile_z_bounds(s);
+  ASSERT_NEAR(r_lo, 0.021, 1e-15);
+  ASSERT_NEAR(r_hi, 0.029, 1e-15);
+  ASSERT_NEAR(z_lo, 0.001, 1e-15);
+  ASSERT_NEAR(z_hi, 0.009, 1e-15);
+  const auto bins = sample_bins(s, 4, r_lo, r_hi);
+  ASSERT_EQ(bins.size(), 16u);
+  EXPECT_NEAR(std::abs(bins[1].contact[2][2]), 0.009, 1e-12);
+  for (std::size_t k = 0; k < bins.size(); ++k)
+    if (k != 1)
+      EXPECT_EQ(bins[k].contact[2][2], 0) << k;
+}
