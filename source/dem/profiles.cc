@@ -156,7 +156,11 @@ namespace granulo::dem
     const bool             grid = n_z > 1;
     std::vector<BinSums>   bins(static_cast<std::size_t>(n_bins) * n_z);
     const double           width = (hi - lo) / n_bins;
-    const auto [z_lo, z_hi]      = grid ? profile_z_bounds(scene) : std::pair<double, double>{0, 0};
+    // The plates' surfaces of the bottom-driven annulus (also without a
+    // grid: the bins then span the height between them).
+    const bool plates = !scene.wall_normal_axis.empty();
+    const auto [z_lo, z_hi] =
+      grid || plates ? profile_z_bounds(scene) : std::pair<double, double>{0, 0};
     const double           z_width = (z_hi - z_lo) / n_z;
     for (unsigned int kz = 0; kz < n_z; ++kz)
       for (unsigned int k = 0; k < n_bins; ++k)
@@ -292,7 +296,35 @@ namespace granulo::dem
           }
       }
 
-    // Contact stress of one contact at its contact point.
+    // Fraction of a contact's branch vector (centre to centre) inside the
+    // bins: along the gradient between lo and hi (walled scenes; the bins
+    // start at the walls' surfaces) times, for the plates of the
+    // bottom-driven annulus, along z between their surfaces. The box-kernel
+    // coarse graining: a contact adds f (x) d times the fraction of d inside
+    // the region. A contact between a grain and a wall sphere thus counts
+    // from the wall surface to the grain's centre only (the rest lies in the
+    // wall); counted whole it raised the end bins' normal stress by about the
+    // wall's normal stress times its sphere radius over the bin width
+    // (+17 % in 6 mm bins, +60-70 % in 1.8 mm bins). Grains whose centres
+    // sit between a wall's sphere centres and its surface count likewise.
+    auto clipped = [](double a, double b, double lower, double upper) {
+      const double lo_ab = std::min(a, b), hi_ab = std::max(a, b);
+      if (hi_ab <= lo_ab)
+        return lo_ab >= lower && lo_ab <= upper ? 1.0 : 0.0;
+      return std::max(0.0, std::min(hi_ab, upper) - std::max(lo_ab, lower)) / (hi_ab - lo_ab);
+    };
+    auto inside_fraction = [&](std::uint32_t i, std::uint32_t j) {
+      double ci, cj;
+      basis_at(g, p.position[i], ci);
+      basis_at(g, p.position[j], cj);
+      double w = clipped(ci, cj, lo, hi);
+      if (plates)
+        w *= clipped(p.position[i].z, p.position[j].z, z_lo, z_hi);
+      return w;
+    };
+
+    // Contact stress of one contact at its contact point, with the part of
+    // its branch vector inside the bins.
     auto add_contact = [&](std::uint32_t i, std::uint32_t j, const Vec3 &f, const Vec3 &d) {
       const double ri = p.radius[i], rj = p.radius[j];
       const Vec3   xc = p.position[i] - d * (ri / (ri + rj));
@@ -301,11 +333,12 @@ namespace granulo::dem
       const int    k     = bin_of(c);
       if (k < 0)
         return;
+      const double weight = fold ? 1.0 : inside_fraction(i, j);
       auto      &b  = bins[static_cast<std::size_t>(layer_of(xc.z)) * n_bins + k];
       const Vec3 fl = basis.to_local(f), dl = basis.to_local(d);
       for (int a = 0; a < 3; ++a)
         for (int e = 0; e < 3; ++e)
-          b.contact[a][e] += fl[a] * dl[e];
+          b.contact[a][e] += weight * fl[a] * dl[e];
     };
     if (scene.has_dump_contacts)
       {
@@ -873,13 +906,13 @@ namespace granulo::dem
     get.push_back([](const BinValues &v) { return v.mu_normal; });
     get.push_back([](const BinValues &v) { return v.N_1; });
     get.push_back([](const BinValues &v) { return v.N_2; });
-    // Mean displacement along the flow over the window, in mean diameters
-    // (a fit can drop bins whose grains did not move a diameter).
     names.insert(names.end(), {"phi_large", "c_large", "w_large", "w_small"});
     get.push_back([](const BinValues &v) { return v.phi_large; });
     get.push_back([](const BinValues &v) { return v.c_large; });
     get.push_back([](const BinValues &v) { return v.w_large; });
     get.push_back([](const BinValues &v) { return v.w_small; });
+    // Mean displacement along the flow over the window, in mean diameters
+    // (a fit can drop bins whose grains did not move a diameter).
     names.push_back("displacement");
     get.push_back([window_duration, mean_diameter](const BinValues &v) {
       return std::abs(v.velocity[0]) * window_duration / mean_diameter;
