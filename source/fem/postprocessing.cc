@@ -6,6 +6,7 @@
 #include <deal.II/fe/mapping_q1.h>
 
 #include <deal.II/numerics/data_out.h>
+#include <deal.II/numerics/data_out_rotation.h>
 #include <deal.II/numerics/data_postprocessor.h>
 #include <deal.II/numerics/vector_tools.h>
 
@@ -152,6 +153,34 @@ namespace granulo::fem::postprocessing
   }
 
 
+  namespace
+  {
+    /// The (r, z) fields revolved about the z axis (DataOutRotation turns a
+    /// 2D domain about its second coordinate): solution_3d.vtu/.pvd.
+    void write_rotated_vtu(const DiscreteProblem<2> &problem,
+                           const Vector<double>     &solution,
+                           const std::string        &directory)
+    {
+      constexpr unsigned int patches_per_turn = 32;
+      DataOutRotation<2>     data_out;
+      data_out.attach_dof_handler(problem.dofs());
+      std::vector<std::string> names = {"omega_relative"};
+      if (problem.nonlocal())
+        names.push_back("log_g");
+      data_out.add_data_vector(solution, names);
+      const DerivedFields<2, DiscreteProblem<2>> derived(problem);
+      data_out.add_data_vector(solution, derived);
+      data_out.build_patches(patches_per_turn);
+      const std::string vtu = "solution_3d.vtu";
+      std::ofstream     out(directory + "/" + vtu);
+      data_out.write_vtu(out);
+      core::close_checked(out, directory + "/" + vtu);
+      std::ofstream pvd(directory + "/solution_3d.pvd");
+      DataOutBase::write_pvd_record(pvd, {{0., vtu}});
+      core::close_checked(pvd, directory + "/solution_3d.pvd");
+    }
+  } // namespace
+
   template <int dim>
   void write_vtu(const DiscreteProblem<dim> &problem, const std::string &directory)
   {
@@ -179,6 +208,11 @@ namespace granulo::fem::postprocessing
     std::ofstream pvd(directory + "/solution.pvd");
     DataOutBase::write_pvd_record(pvd, {{0., vtu}});
     core::close_checked(pvd, directory + "/solution.pvd");
+    if constexpr (dim == 2)
+      if (problem.parameters().output_3d_view &&
+          problem.parameters().coordinate_system ==
+            CoordinateSystem::axisymmetric)
+        write_rotated_vtu(problem, solution, directory);
   }
 
 #define GRANULO_INSTANTIATE(dim)                                              \

@@ -417,6 +417,15 @@ namespace granulo::fem
                       "Directory for parameters.prm, profile.csv, "
                       "summary.json (and solution.pvd in 2D). It appears only "
                       "when the solve succeeds; an older one is replaced.");
+    prm.declare_entry(
+      "3D view", "false", dealii::Patterns::Bool(),
+      "Dimension = 2, axisymmetric, one process: also write "
+      "solution_3d.vtu and solution_3d.pvd, the (r, z) fields revolved "
+      "about the axis (deal.II's DataOutRotation, 32 patches per turn: "
+      "28 times the points of solution.vtu at degree 2; the cell's axis "
+      "is the file's x axis), to view the whole "
+      "cell in 3D (ParaView: Clip or Slice it). Not written, with a "
+      "warning, on a distributed mesh (Parallel section).");
     prm.leave_subsection();
   }
 
@@ -440,6 +449,7 @@ namespace granulo::fem
     parallel.parse_parameters(prm, filename);
     prm.enter_subsection("Output");
     output_directory = prm.get("Directory");
+    output_3d_view   = prm.get_bool("3D view");
     prm.leave_subsection();
 
     rheology.d     = material.grain_diameter;

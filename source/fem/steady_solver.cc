@@ -407,8 +407,15 @@ namespace granulo::fem
   {
     if constexpr (dim == 2)
       if (distributed_problem)
-        return distributed_postprocessing::write_vtu(
-          as_distributed(*distributed_problem), directory);
+        {
+          const auto &distributed = as_distributed(*distributed_problem);
+          if (params.output_3d_view &&
+              Utilities::MPI::this_mpi_process(distributed.communicator()) == 0)
+            std::cerr << "granulo: Output/3D view is written by serial runs "
+                         "only (a distributed mesh has none): not written"
+                      << std::endl;
+          return distributed_postprocessing::write_vtu(distributed, directory);
+        }
     postprocessing::write_vtu(*problem, directory);
   }
 

@@ -74,3 +74,6 @@ add_test(NAME cli.example_thesis_cell_local
                  --set Rheology/Model=local
                  --set "Discretization/Number of cells=12" --set "Discretization/Number of cells along z=6"
                  --set Output/Directory=${CMAKE_CURRENT_BINARY_DIR}/thesis-cell-local)
+# Output/3D view: the 2D solution revolved about the axis (DataOutRotation)
+add_test(NAME cli.view_3d
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/view_3d.sh $<TARGET_FILE:granulo> ${PROJECT_SOURCE_DIR})

@@ -191,6 +191,9 @@ namespace granulo::fem
     MeshFileParameters        mesh_boundaries;
     ParallelParameters        parallel;
     std::string               output_directory = "output";
+    /// Output/3D view: also write the 2D axisymmetric solution revolved
+    /// about the axis (solution_3d.vtu).
+    bool                      output_3d_view = false;
 
     static void declare_parameters(dealii::ParameterHandler &prm);
     /// Parse and check consistency; throws core::InputError naming
