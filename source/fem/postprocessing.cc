@@ -157,6 +157,32 @@ namespace granulo::fem::postprocessing
   {
     /// The (r, z) fields revolved about the z axis (DataOutRotation turns a
     /// 2D domain about its second coordinate): solution_3d.vtu/.pvd.
+    /// Names of the unknowns in the VTU files.
+    std::vector<std::string> unknown_names(const bool nonlocal)
+    {
+      if (nonlocal)
+        return {"omega_relative", "log_g"};
+      return {"omega_relative"};
+    }
+
+    /// Writes the patches of @p data_out to STEM.vtu with its STEM.pvd.
+    template <typename DataOutType>
+    void write_vtu_with_pvd(const DataOutType &data_out,
+                            const std::string &directory,
+                            const std::string &stem)
+    {
+      const std::string vtu = stem + ".vtu";
+      std::ofstream     out(directory + "/" + vtu);
+      data_out.write_vtu(out);
+      core::close_checked(out, directory + "/" + vtu);
+      const std::string pvd_name = directory + "/" + stem + ".pvd";
+      std::ofstream     pvd(pvd_name);
+      DataOutBase::write_pvd_record(pvd, {{0., vtu}});
+      core::close_checked(pvd, pvd_name);
+    }
+
+    /// The (r, z) fields revolved about the z axis (DataOutRotation turns a
+    /// 2D domain about its second coordinate): solution_3d.vtu/.pvd.
     void write_rotated_vtu(const DiscreteProblem<2> &problem,
                            const Vector<double>     &solution,
                            const std::string        &directory)
@@ -164,20 +190,11 @@ namespace granulo::fem::postprocessing
       constexpr unsigned int patches_per_turn = 32;
       DataOutRotation<2>     data_out;
       data_out.attach_dof_handler(problem.dofs());
-      std::vector<std::string> names = {"omega_relative"};
-      if (problem.nonlocal())
-        names.push_back("log_g");
-      data_out.add_data_vector(solution, names);
+      data_out.add_data_vector(solution, unknown_names(problem.nonlocal()));
       const DerivedFields<2, DiscreteProblem<2>> derived(problem);
       data_out.add_data_vector(solution, derived);
       data_out.build_patches(patches_per_turn);
-      const std::string vtu = "solution_3d.vtu";
-      std::ofstream     out(directory + "/" + vtu);
-      data_out.write_vtu(out);
-      core::close_checked(out, directory + "/" + vtu);
-      std::ofstream pvd(directory + "/solution_3d.pvd");
-      DataOutBase::write_pvd_record(pvd, {{0., vtu}});
-      core::close_checked(pvd, directory + "/solution_3d.pvd");
+      write_vtu_with_pvd(data_out, directory, "solution_3d");
     }
   } // namespace
 
@@ -187,11 +204,8 @@ namespace granulo::fem::postprocessing
     const auto  &fe = problem.fe();
     DataOut<dim> data_out;
     data_out.attach_dof_handler(problem.dofs());
-    std::vector<std::string> names = {"omega_relative"};
-    if (problem.nonlocal())
-      names.push_back("log_g");
     const Vector<double> solution = problem.relative_solution();
-    data_out.add_data_vector(solution, names);
+    data_out.add_data_vector(solution, unknown_names(problem.nonlocal()));
     const DerivedFields<dim, DiscreteProblem<dim>> derived(problem);
     data_out.add_data_vector(solution, derived);
     // refinement level of every cell
@@ -201,13 +215,7 @@ namespace granulo::fem::postprocessing
     data_out.add_data_vector(level, "refinement_level",
                              DataOut<dim>::type_cell_data);
     data_out.build_patches(fe.degree);
-    const std::string vtu = "solution.vtu";
-    std::ofstream     out(directory + "/" + vtu);
-    data_out.write_vtu(out);
-    core::close_checked(out, directory + "/" + vtu);
-    std::ofstream pvd(directory + "/solution.pvd");
-    DataOutBase::write_pvd_record(pvd, {{0., vtu}});
-    core::close_checked(pvd, directory + "/solution.pvd");
+    write_vtu_with_pvd(data_out, directory, "solution");
     if constexpr (dim == 2)
       if (problem.parameters().output_3d_view &&
           problem.parameters().coordinate_system ==
