@@ -13,6 +13,37 @@
 
 using namespace granulo::dem;
 
+namespace
+{
+  /// Plane shear between two walls (one wall sphere layer each, added by the
+  /// test), periodic in x and z over 8 mm, 14 mm high from y = -2 mm, with
+  /// the thesis contact law of the given friction; bins over the 8 x 8 mm
+  /// cross-section.
+  Scene two_wall_box(const double friction)
+  {
+    omp_set_num_threads(1);
+    Scene s;
+    s.type           = SceneType::plane_shear_gravity;
+    s.geometry       = {false, 1, 0, 0, 0};
+    const double L   = 0.008;
+    s.bin_span       = L * L;
+    auto &sim        = s.sim;
+    sim.box.periodic = {{true, false, true}};
+    sim.box.lo       = {0, -0.002, 0};
+    sim.box.length   = {L, 0.014, L};
+    sim.contact.model                = ContactModel::thesis;
+    sim.contact.normal_stiffness     = 1e5;
+    sim.contact.tangential_stiffness = 2.0 / 7.0 * 1e5;
+    sim.contact.restitution          = 0.7;
+    sim.contact.friction             = friction;
+    sim.walls.resize(2);
+    s.bottom_wall = 0;
+    s.top_wall    = 1;
+    return s;
+  }
+} // namespace
+
+
 // Two flat rough walls of spheres (d = 2 mm, square lattice of spacing
 // 2 mm, no jitter) with centres at y = 0 and y = 10 mm, periodic in x and z
 // (8 mm each), and between them four layers of grains (d = 2 mm) on a
@@ -24,24 +55,9 @@ using namespace granulo::dem;
 // off the bin volume, only the grains' lower halves in it.)
 TEST(dem_wall_bins, BinsRunBetweenTheWallSurfaces)
 {
-  omp_set_num_threads(1);
-  Scene s;
-  s.type         = SceneType::plane_shear_gravity;
-  s.geometry     = {false, 1, 0, 0, 0};
-  const double d = 0.002, L = 0.008;
-  s.bin_span     = L * L;
-  auto &sim      = s.sim;
-  sim.box.periodic = {{true, false, true}};
-  sim.box.lo       = {0, -0.002, 0};
-  sim.box.length   = {L, 0.014, L};
-  sim.contact.model                = ContactModel::thesis;
-  sim.contact.normal_stiffness     = 1e5;
-  sim.contact.tangential_stiffness = 2.0 / 7.0 * 1e5;
-  sim.contact.restitution          = 0.7;
-  sim.contact.friction             = 0.5;
-  sim.walls.resize(2);
-  s.bottom_wall = 0;
-  s.top_wall    = 1;
+  Scene        s   = two_wall_box(0.5);
+  const double d   = 0.002;
+  auto        &sim = s.sim;
   for (int a = 0; a < 4; ++a)
     for (int c = 0; c < 4; ++c)
       {
@@ -135,24 +151,9 @@ TEST(dem_wall_bins, DisplacementOverTheWindowInDiameters)
 // whole). Bin 1 holds no contact.
 TEST(dem_wall_bins, WallContactCountsItsBranchBeyondTheWallSurface)
 {
-  omp_set_num_threads(1);
-  Scene s;
-  s.type         = SceneType::plane_shear_gravity;
-  s.geometry     = {false, 1, 0, 0, 0};
-  const double d = 0.002, L = 0.008;
-  s.bin_span     = L * L;
-  auto &sim      = s.sim;
-  sim.box.periodic = {{true, false, true}};
-  sim.box.lo       = {0, -0.002, 0};
-  sim.box.length   = {L, 0.014, L};
-  sim.contact.model                = ContactModel::thesis;
-  sim.contact.normal_stiffness     = 1e5;
-  sim.contact.tangential_stiffness = 2.0 / 7.0 * 1e5;
-  sim.contact.restitution          = 0.7;
-  sim.contact.friction             = 0;
-  sim.walls.resize(2);
-  s.bottom_wall = 0;
-  s.top_wall    = 1;
+  Scene        s   = two_wall_box(0);
+  const double d   = 0.002;
+  auto        &sim = s.sim;
   sim.particles.add({0.001, 0, 0.001}, d, 2500, 2, 0);
   sim.particles.add({0.001, 0.010, 0.001}, d, 2500, 2, 1);
   sim.particles.add({0.001, 0.0019, 0.001}, d, 2500, 1, free_particle);
@@ -216,6 +217,10 @@ TEST(dem_wall_bins, PlateContactCountsItsBranchAboveThePlateSurface)
   ASSERT_EQ(bins.size(), 16u);
   EXPECT_NEAR(std::abs(bins[1].contact[2][2]), 0.009, 1e-12);
   for (std::size_t k = 0; k < bins.size(); ++k)
-    if (k != 1)
-      EXPECT_EQ(bins[k].contact[2][2], 0) << k;
+    {
+      if (k != 1)
+        {
+          EXPECT_EQ(bins[k].contact[2][2], 0) << k;
+        }
+    }
 }
