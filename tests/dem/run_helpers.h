@@ -15,6 +15,19 @@
 
 namespace granulo::dem::test
 {
+  /// The contact law of the tests' hand-made contacts: the thesis law with
+  /// k_n = 1e5 N/m (10 N per 0.1 mm of overlap), k_t = 2/7 k_n,
+  /// restitution 0.7 and the given friction.
+  inline void use_hand_made_contact_law(ContactParameters &contact,
+                                        const double       friction)
+  {
+    contact.model                = ContactModel::thesis;
+    contact.normal_stiffness     = 1e5;
+    contact.tangential_stiffness = 2.0 / 7.0 * 1e5;
+    contact.restitution          = 0.7;
+    contact.friction             = friction;
+  }
+
   /// A path private to this test process (ctest runs tests in parallel,
   /// and the tests of one fixture in separate processes).
   inline std::string scratch(const std::string &name)

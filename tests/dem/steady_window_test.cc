@@ -222,11 +222,7 @@ TEST(dem_steady_window, WallStressAndSlipOfAHandMadeContact)
   sim.box.periodic        = {{false, false, false}};
   sim.box.lo              = {-0.01, -0.01, -0.01};
   sim.box.length          = {0.02, 0.02, 0.02};
-  sim.contact.model       = ContactModel::thesis;
-  sim.contact.normal_stiffness     = 1e5;
-  sim.contact.tangential_stiffness = 2.0 / 7.0 * 1e5;
-  sim.contact.friction    = 0;
-  sim.contact.restitution = 0.7;
+  test::use_hand_made_contact_law(sim.contact, 0);
   sim.walls.resize(1);
   sim.walls[0].velocity = {0.3, 0, 0};
   s.bottom_wall         = 0;
@@ -269,11 +265,7 @@ TEST(dem_steady_window, AnnulusWallTorqueOfAHandMadeContact)
   sim.box.periodic        = {{false, false, false}};
   sim.box.lo              = {-0.05, -0.05, -0.01};
   sim.box.length          = {0.1, 0.1, 0.02};
-  sim.contact.model       = ContactModel::thesis;
-  sim.contact.normal_stiffness     = 1e5;
-  sim.contact.tangential_stiffness = 2.0 / 7.0 * 1e5;
-  sim.contact.friction    = 0;
-  sim.contact.restitution = 0.7;
+  test::use_hand_made_contact_law(sim.contact, 0);
   sim.walls.resize(1);
   sim.walls[0].motion           = WallGroup::Motion::rotating;
   sim.walls[0].angular_velocity = 5;

@@ -172,11 +172,7 @@ namespace
     auto &sim             = s.sim;
     sim.box.lo            = {0, 0, 0};
     sim.box.length        = {1, 0.1, 1};
-    sim.contact.model     = ContactModel::thesis;
-    sim.contact.normal_stiffness     = 1e5;
-    sim.contact.tangential_stiffness = 2.0 / 7.0 * 1e5;
-    sim.contact.restitution = 0.7;
-    sim.contact.friction    = 0.5;
+    test::use_hand_made_contact_law(sim.contact, 0.5);
     return s;
   }
 } // namespace

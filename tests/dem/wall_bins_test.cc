@@ -31,11 +31,7 @@ namespace
     sim.box.periodic = {{true, false, true}};
     sim.box.lo       = {0, -0.002, 0};
     sim.box.length   = {L, 0.014, L};
-    sim.contact.model                = ContactModel::thesis;
-    sim.contact.normal_stiffness     = 1e5;
-    sim.contact.tangential_stiffness = 2.0 / 7.0 * 1e5;
-    sim.contact.restitution          = 0.7;
-    sim.contact.friction             = friction;
+    test::use_hand_made_contact_law(sim.contact, friction);
     sim.walls.resize(2);
     s.bottom_wall = 0;
     s.top_wall    = 1;
@@ -192,11 +188,7 @@ TEST(dem_wall_bins, PlateContactCountsItsBranchAboveThePlateSurface)
   sim.box.periodic   = {{false, false, false}};
   sim.box.lo         = {-0.04, -0.04, -0.005};
   sim.box.length     = {0.08, 0.08, 0.02};
-  sim.contact.model                = ContactModel::thesis;
-  sim.contact.normal_stiffness     = 1e5;
-  sim.contact.tangential_stiffness = 2.0 / 7.0 * 1e5;
-  sim.contact.restitution          = 0.7;
-  sim.contact.friction             = 0;
+  test::use_hand_made_contact_law(sim.contact, 0);
   sim.walls.resize(4);
   sim.walls[0].radius = 0.02;
   sim.walls[1].radius = 0.03;
