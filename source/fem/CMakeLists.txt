@@ -6,6 +6,7 @@ add_library(granulo_fem STATIC
   rheology.cc
   problem_parameters.cc
   physics.cc
+  cell_stress_ratio.cc
   discrete_problem_base.cc
   discrete_problem.cc
   mesh_refinement_parameters.cc

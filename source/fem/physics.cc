@@ -11,6 +11,7 @@
 #include <deal.II/lac/trilinos_vector.h>
 #include <deal.II/lac/vector.h>
 
+#include <granulo/fem/cell_stress_ratio.h>
 #include <granulo/fem/fluidity_floor.h>
 #include <granulo/fem/physics.h>
 
@@ -165,6 +166,13 @@ namespace granulo::fem
       component[i] = fe->system_to_component_index(i).first;
     const double mu_cap = rh.mu_2 - rh.jop_cap * (rh.mu_2 - rh.mu_s);
     hit_jop_cap         = false;
+    CellStressRatio cell_mu(
+      dim == 2 ? params.discretization.cell_stress_ratio_width : 0.);
+    std::vector<double>              mu_q(n_q), JxW(n_q);
+    std::vector<std::vector<double>> dmu_q(n_q,
+                                           std::vector<double>(dofs_per_cell));
+    std::vector<std::vector<double>> shape_h(dofs_per_cell,
+                                             std::vector<double>(n_q, 0.));
 
     if (matrix)
       *matrix = 0;
@@ -194,6 +202,50 @@ namespace granulo::fem
         if (rigid_lift)
           add_lift_gradient(fe_values, dof_indices, *rigid_lift, grad_omega,
                             frozen_stress_ratio ? &frozen_grad_omega : nullptr);
+
+        // the pointwise stress ratio mu(q) and its derivatives over the
+        // cell's dofs, then the one the fluidity source sees
+        // (cell_stress_ratio.h)
+        if (nonlocal())
+          {
+            for (unsigned int q = 0; q < n_q; ++q)
+              {
+                const double s = radial_weight(fe_values.quadrature_point(q));
+                JxW[q]         = fe_values.JxW(q);
+                if (frozen_stress_ratio)
+                  {
+                    const double a = s * frozen_grad_omega[q].norm() *
+                                     std::exp(-frozen_h[q]);
+                    mu_q[q] = std::sqrt(a * a + mu_smoothing * mu_smoothing);
+                    continue;
+                  }
+                const double inv_g = std::exp(-h_values[q]);
+                const double a     = s * grad_omega[q].norm() * inv_g;
+                const double mu = std::sqrt(a * a + mu_smoothing * mu_smoothing);
+                mu_q[q]         = mu;
+                // s^2 / g^2 overflows below g ~ 1e-154 (an iterate under
+                // the fluidity floor): (s / g)^2 / mu as (s / g) (s / g / mu)
+                const Tensor<1, dim> dmu_dgrad =
+                  (h_values[q] > -300. ? s * s * inv_g * inv_g / mu :
+                                         (s * inv_g) * (s * inv_g / mu)) *
+                  grad_omega[q];
+                const double dmu_dh = -a * a / mu;
+                for (unsigned int j = 0; j < dofs_per_cell; ++j)
+                  dmu_q[q][j] = component[j] == omega_component ?
+                                  dmu_dgrad * fe_values.shape_grad(j, q) :
+                                  dmu_dh * fe_values.shape_value(j, q);
+              }
+            const std::vector<double> &h_of_mu =
+              frozen_stress_ratio ? frozen_h : h_values;
+            if (cell_mu.active())
+              for (unsigned int j = 0; j < dofs_per_cell; ++j)
+                if (component[j] == h_component)
+                  for (unsigned int q = 0; q < n_q; ++q)
+                    shape_h[j][q] = fe_values.shape_value(j, q);
+            cell_mu.reinit(mu_q, h_of_mu, JxW,
+                           frozen_stress_ratio ? nullptr : &dmu_q,
+                           frozen_stress_ratio ? nullptr : &shape_h);
+          }
 
         for (unsigned int q = 0; q < n_q; ++q)
           {
@@ -239,27 +291,9 @@ namespace granulo::fem
 
             const double g     = std::exp(h_values[q]);
             const double inv_g = 1. / g;
-            double       mu;
-            Tensor<1, dim> dmu_dgrad;
-            double         dmu_dh = 0.;
-            if (frozen_stress_ratio)
-              {
-                const double a = s * frozen_grad_omega[q].norm() *
-                                 std::exp(-frozen_h[q]);
-                mu = std::sqrt(a * a + mu_smoothing * mu_smoothing);
-              }
-            else
-              {
-                const double a = s * grad_omega[q].norm() * inv_g;
-                mu        = std::sqrt(a * a + mu_smoothing * mu_smoothing);
-                // s^2 / g^2 overflows below g ~ 1e-154 (an iterate under
-                // the fluidity floor): (s / g)^2 / mu as (s / g) (s / g / mu)
-                dmu_dgrad = (h_values[q] > -300. ?
-                               s2 * inv_g * inv_g / mu :
-                               (s * inv_g) * (s * inv_g / mu)) *
-                            grad_omega[q];
-                dmu_dh    = -a * a / mu;
-              }
+            // the stress ratio of the fluidity source; d mu / d u_j is
+            // cell_mu.derivative(q, j) (none with a frozen stress ratio)
+            const double mu = cell_mu.value(q);
             if (rh.law == Rheology::Law::jop && mu > mu_cap)
               hit_jop_cap = true;
 
@@ -270,6 +304,7 @@ namespace granulo::fem
             auto G = rh.local_fluidity(mu, P);
             if constexpr (dim == 1)
               G.value += fluidity_floor;
+
             const auto   K     = rh.inverse_xi_squared(mu);
             const double viscosity = P * inv_g * s2;
             // d/dmu of (g - G) K at fixed g
@@ -329,6 +364,9 @@ namespace granulo::fem
                     if (matrix)
                       for (unsigned int j = 0; j < dofs_per_cell; ++j)
                         {
+                          const double dmu_j =
+                            frozen_stress_ratio ? 0. :
+                                                  cell_mu.derivative(q, j);
                           if (component[j] == h_component)
                             {
                               const double phi = shape_value[j];
@@ -340,18 +378,16 @@ namespace granulo::fem
                                 (logarithmic_rows ?
                                    (grad_phi * grad_psi) -
                                      2. * (grad_h[q] * grad_phi) * psi +
-                                     (dS_dh + dS_dmu * dmu_dh) * phi * psi :
+                                     (dS_dh * phi + dS_dmu * dmu_j) * psi :
                                    g * phi * flux_psi +
                                      g * (grad_phi * grad_psi) +
                                      (g * phi * K.value +
-                                      dsource_dmu * dmu_dh * phi) *
+                                      dsource_dmu * dmu_j) *
                                        psi) *
                                 dV;
                             }
                           else
-                            cell_matrix(i, j) += dS_dmu *
-                                                 (dmu_dgrad * shape_grad[j]) *
-                                                 psi * dV;
+                            cell_matrix(i, j) += dS_dmu * dmu_j * psi * dV;
                         }
                   }
               }

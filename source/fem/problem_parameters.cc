@@ -309,6 +309,20 @@ namespace granulo::fem
       "iteration). Both converge to the same solution under refinement; "
       "on a given mesh they differ by the discretisation error. automatic: "
       "psi in 1D (the validated 1D default), psi/g in 2D.");
+    prm.declare_entry(
+      "Cell stress ratio width", "1", Double(0.),
+      "2D, non-local model [e-folds of g across a cell]: in a cell across "
+      "which ln g changes by more than about this (a creeping or rigidly "
+      "turning zone whose cells are wider than the cooperativity length), "
+      "g_loc(mu) and xi(mu) take the cell's mean of mu = r |grad omega| / g "
+      "instead of mu at each point. There g varies by many e-folds while "
+      "grad omega cannot follow it, so the pointwise mu swings about the "
+      "cell's true stress ratio (its mean) and, at small A, above mu_s: a "
+      "spurious source of fluidity that stalls Newton. The blend, c mu + "
+      "(1 - c) mean(mu) with c = 1 / (1 + (12 V / w^2)^2), V the variance of "
+      "ln g over the cell, is smooth and vanishes as the fourth power of the "
+      "cell size, so the order of convergence is kept. 0: mu at each point "
+      "(the scheme before 2026-12-25). 1D ignores it.");
     prm.leave_subsection();
   }
 
@@ -322,6 +336,7 @@ namespace granulo::fem
     n_cells_along_z = prm.get_integer("Number of cells along z");
     mesh_grading    = prm.get_double("Mesh grading");
     mesh_grading_z  = prm.get_double("Mesh grading along z");
+    cell_stress_ratio_width = prm.get_double("Cell stress ratio width");
     {
       const std::string t = prm.get("Fluidity test function");
       fluidity_test_function =

@@ -8,6 +8,7 @@ granulo_add_gtest(fem_tests
   test_rheology.cc
   test_banded_lu.cc
   test_jacobian.cc
+  test_cell_stress_ratio.cc
   test_solutions.cc
   test_two_dimensional.cc
   test_mesh_file.cc

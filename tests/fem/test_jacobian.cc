@@ -5,6 +5,8 @@
 
 #include <granulo/fem/steady_solver.h>
 
+#include "read_problem_parameters.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -13,9 +15,10 @@ using namespace granulo::fem;
 
 namespace
 {
+  template <int dim = 1>
   double fd_mismatch(ProblemParameters p)
   {
-    SteadySolver<1> solver(p);
+    SteadySolver<dim> solver(p);
     solver.setup();
     auto &u = solver.solution_vector();
     for (unsigned int i = 0; i < u.size(); ++i)
@@ -72,6 +75,26 @@ TEST(Jacobian, NonlocalPsiOverGRowsMatchFiniteDifferences)
       p.discretization.fluidity_test_function =
         DiscretizationParameters::FluidityTestFunction::psi_over_g;
       EXPECT_LT(fd_mismatch(p), 1e-6);
+    }
+}
+
+// 2D: the stress ratio of the fluidity source is the cell's blend of the
+// pointwise mu and its cell mean (cell_stress_ratio.h), which couples every
+// dof of a cell into mu at each quadrature point. Coarse split-bottom cell
+// (6 x 4 cells, degree 2, both rigid regions, the rigid lift); widths 0.05
+// and 0.5 e-folds put the blend between its ends in most cells, 0 is the
+// pointwise mu.
+TEST(Jacobian, TwoDimensionalCellStressRatioMatchesFiniteDifferences)
+{
+  for (const double width : {0., 0.05, 0.5, 1.})
+    {
+      auto p = granulo::fem::testing::read_prm(
+        "prm/split-bottom.prm",
+        {"Material/Grain diameter=0.001", "Discretization/Number of cells=6",
+         "Discretization/Number of cells along z=4", "Geometry/Height=0.02",
+         "Mesh refinement/Type=fixed", "Nonlinear solver/Verbose=false"});
+      p.discretization.cell_stress_ratio_width = width;
+      EXPECT_LT(fd_mismatch<2>(p), 1e-6) << "width " << width;
     }
 }
 

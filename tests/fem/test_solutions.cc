@@ -319,6 +319,9 @@ TEST(Solutions, TwoDimensionalAnnulusWithFreeEndsReducesToTheRadialProblem)
   overrides.push_back("Discretization/Number of cells along z=2");
   overrides.push_back("Boundary conditions/Bottom=free");
   overrides.push_back("Boundary conditions/Top surface=free");
+  // the same weak form as 1D: the pointwise stress ratio in the fluidity
+  // source (1D has no cell stress ratio, cell_stress_ratio.h)
+  overrides.push_back("Discretization/Cell stress ratio width=0");
   auto p2 = read_prm("prm/couette-1d-nonlocal.prm", overrides);
 
   SteadySolver<1> radial(p1);

@@ -127,6 +127,10 @@ namespace granulo::fem
     };
     FluidityTestFunction fluidity_test_function =
       FluidityTestFunction::automatic;
+    /// 2D, non-local: the change of ln g across a cell [e-folds] above
+    /// which the fluidity source sees the cell's mean stress ratio
+    /// (cell_stress_ratio.h); 0: the pointwise one.
+    double cell_stress_ratio_width = 1.;
     bool logarithmic_fluidity_rows(const unsigned int dim) const
     {
       return fluidity_test_function == FluidityTestFunction::psi_over_g ||

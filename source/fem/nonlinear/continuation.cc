@@ -174,6 +174,74 @@ namespace granulo::fem::continuation
       }
   }
 
+  SolveReport lower_amplitude(NonlinearProblem                &problem,
+                              const NonlinearSolverParameters &solver,
+                              const double                     A_from,
+                              const double                     A_to,
+                              const double stage_tolerance)
+  {
+    SolveReport total;
+    VectorType  last_converged;
+    double      t = 0., dt = 1.;
+    while (true)
+      {
+        const double t_next = std::min(1., t + dt);
+        const bool   final  = t_next >= 1.;
+        const double tolerance = final ? solver.tolerance : stage_tolerance;
+        problem.save(last_converged);
+        problem.set_amplitude(A_from * std::pow(A_to / A_from, t_next));
+        if (problem.verbose())
+          std::cout << "  continuation: A = " << std::defaultfloat
+                    << std::setprecision(4) << problem.amplitude()
+                    << std::endl;
+        double unpredicted_norm = 0;
+        fluidity_predictor::predict(problem, tolerance, unpredicted_norm);
+        const unsigned int remaining =
+          solver.max_iterations > total.iterations ?
+            solver.max_iterations - total.iterations :
+            0;
+        SolveReport stage;
+        if (remaining == 0)
+          stage.failure_reason =
+            not_converged("Newton", "iterations (all continuation stages)",
+                          solver.tolerance, solver.max_iterations,
+                          total.residual_history.empty() ?
+                            std::numeric_limits<double>::infinity() :
+                            total.residual_history.back());
+        else
+          stage = newton::iterate(problem, tolerance,
+                                  std::min(remaining,
+                                           final && t_next - t <= 0.3 ?
+                                             solver.max_iterations :
+                                             30u),
+                                  true);
+        append_stage(total, stage);
+        if (stage.converged)
+          {
+            total.continuation_stages.push_back(problem.amplitude());
+            if (final)
+              {
+                total.converged = true;
+                return total;
+              }
+            if (stage.iterations < 8)
+              dt *= 1.5;
+            t = t_next;
+            continue;
+          }
+        problem.restore(last_converged);
+        problem.set_amplitude(A_from * std::pow(A_to / A_from, t));
+        dt *= 0.5;
+        if (remaining == 0 || dt < 1e-3)
+          {
+            total.failure_reason = stage.failure_reason +
+                                   " (continuation stalled at A = " +
+                                   format_number(problem.amplitude()) + ")";
+            return total;
+          }
+      }
+  }
+
   SolveReport solve_local(NonlinearProblem                &problem,
                           const NonlinearSolverParameters &solver,
                           const double                     target)
