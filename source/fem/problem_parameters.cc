@@ -360,9 +360,12 @@ namespace granulo::fem
                       "Stop when the scaled residual (largest relative "
                       "Jacobi-scaled correction over all unknowns) is below "
                       "this [-].");
-    prm.declare_entry("Maximum iterations", "200", Integer(1),
+    prm.declare_entry("Maximum iterations", "1000", Integer(1),
                       "Nonlinear iterations before the solve is declared "
-                      "not converged (Picard counts sweeps).");
+                      "not converged, all continuation stages together "
+                      "(Picard counts sweeps). 1000: the 2D split-bottom "
+                      "example at A = 0.05 takes 430 (the default was 200 "
+                      "until 2026-12-25).");
     prm.declare_entry("Line search", "true", Bool(),
                       "Backtracking (Armijo) line search on the scaled "
                       "residual.");

@@ -13,6 +13,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <map>
 #include <set>
 
 using namespace granulo::fem;
@@ -106,6 +107,52 @@ TEST(TwoDimensional, SplitBottomWithTwoRigidRegionsConverges)
   EXPECT_NEAR(surface.back().omega, Omega, 1e-12);
   for (std::size_t i = 1; i < surface.size(); ++i)
     EXPECT_GE(surface[i].omega, surface[i - 1].omega - 1e-12 * Omega);
+}
+
+// The stress ratio of a cell's fluidity source (cell_stress_ratio.h): on
+// the coarse split-bottom cell (d = 1 mm, 20 x 10 cells of 2 mm, 13 A d at
+// A = 0.15, where a pointwise stress ratio swings across the cells of the
+// rigid regions) the pointwise scheme does not converge (208 iterations and
+// exit 3 with the old 200-iteration budget), the cell stress ratio in 28.
+// Its torques against the pointwise scheme on 80 x 40 cells (0.5 mm, 3.3 A
+// d; 29 Newton iterations, 121 s, too slow for a test): disc -0.0378597,
+// ring 0.0289721, inner -0.0158185, outer 0.0247061 N m; the coarse mesh is
+// within 3 % of them (discretisation error of 2 mm cells).
+TEST(TwoDimensional, CellStressRatioConvergesOnAnUnderResolvedSplitBottomCell)
+{
+  const std::vector<std::string> coarse = {
+    "Material/Grain diameter=0.001", "Discretization/Number of cells=20",
+    "Discretization/Number of cells along z=10", "Geometry/Height=0.02",
+    "Mesh refinement/Type=fixed", "Rheology/Nonlocal amplitude=0.15",
+    "Nonlinear solver/Maximum iterations=60", "Nonlinear solver/Verbose=false"};
+  auto with = [&](const std::string &width) {
+    auto overrides = coarse;
+    overrides.push_back("Discretization/Cell stress ratio width=" + width);
+    return read_prm("prm/split-bottom.prm", overrides);
+  };
+  SteadySolver<2> pointwise(with("0"));
+  pointwise.setup();
+  EXPECT_FALSE(pointwise.solve().converged);
+
+  SteadySolver<2> cell(with("1"));
+  cell.setup();
+  const SolveReport report = cell.solve();
+  ASSERT_TRUE(report.converged) << report.failure_reason;
+  EXPECT_LT(report.residual_history.back(), 1e-12);
+  const std::map<std::string, double> fine = {{"bottom disc", -0.0378597},
+                                              {"bottom ring", 0.0289721},
+                                              {"inner", -0.0158185},
+                                              {"outer", 0.0247061}};
+  const auto loads = cell.wall_loads();
+  ASSERT_EQ(loads.size(), 4u);
+  double sum = 0, largest = 0;
+  for (const auto &l : loads)
+    {
+      EXPECT_NEAR(l.second / fine.at(l.first), 1., 0.04) << l.first;
+      sum += l.second;
+      largest = std::max(largest, std::abs(l.second));
+    }
+  EXPECT_LT(std::abs(sum) / largest, 1e-9);
 }
 
 // The 2D start's devices (README "How the continuum solver works"): the

@@ -153,7 +153,7 @@ namespace granulo::fem
     };
     Method       method         = Method::newton;
     double       tolerance      = 1e-12;
-    unsigned int max_iterations = 200;
+    unsigned int max_iterations = 1000;
     bool         line_search    = true;
     bool         verbose        = true;
     /// 1D non-local model: start from the stress-level shooting state.
