@@ -5,17 +5,20 @@
 # concurrent one-thread processes (tools/dem_sweep.py, JOBS at a time,
 # default 2), then `granulo fit` of mu(I) and phi(I) (Jop law) on the ten
 # runs. The design (bench/fit/README.md, design_mu_of_I.py): the measured
-# strain of each point where it shrinks the mu_s interval most per step,
-# with the block errors of the 2026-12-17 runs as the noise model (their
-# error falls as 1/sqrt(steps); per step the variance of mu at I = 0.02
-# is 27-60x that at I = 0.05 - 0.5, so those steps constrain mu_s about
-# 10x less than steps at 0.05 or 0.5): 6 / 14 / 4 / 50 / 36 strain units at I = 0.02 / 0.05 / 0.1 /
-# 0.3 / 0.5 (2.06 M steps; 1 strain unit = 1115/I steps), predicted
-# +- 0.0035 - 0.0046 at the reference fit's reduced chi^2 (1.32); before:
-# 12 / 4 / 4 / 25 / 15 (2.00 M steps, +- 0.00503). Two seeds per point give
-# 10 points for 3 parameters (t(0.975, 7) = 2.36 instead of t(0.975, 2) =
-# 4.30 with five) and a run-to-run scatter to check the block errors
-# against. The two long I = 0.02 runs go first, one per process.
+# strain of each point where it shrinks the mu_s interval most per step
+# (the runs' block errors fall as 1/sqrt(steps); the noise model is the
+# runs of the earlier designs): 8 / 4 / 4 / 30 / 26 strain units at
+# I = 0.02 / 0.05 / 0.1 / 0.3 / 0.5 (1 strain unit = 1115/I steps) after
+# 1 / 1 / 1 / 2 / 2 of preparation, 1.70 M steps, mu_s predicted to
+# +- 0.0035 - 0.0039. At least 1 strain unit of preparation everywhere: the
+# servo compacts the loose start (phi 0.3 -> 0.6) at most at the shear
+# rate, >= ln 2 = 0.69 strain units (P within 1 % of the target after
+# 0.83 - 1.08 at I <= 0.1); the earlier 0.5 at I = 0.02 put the compaction
+# into the window and made that point 10x noisier per step. Two seeds per
+# point give 10 points for 3 parameters (t(0.975, 7) = 2.36 instead of
+# t(0.975, 2) = 4.30 with five) and a run-to-run scatter to check the
+# block errors against. The two long I = 0.02 runs go first, one per
+# process.
 #   bench/fit/run_mu_of_I_sweep.sh GRANULO OUTPUT_FOLDER [JOBS]
 # Prints the wall time and the CPU time (user + system of every process).
 set -euo pipefail
@@ -26,8 +29,8 @@ here=$(cd "$(dirname "$0")" && pwd)
 repo=$(cd "$here/../.." && pwd)
 I=(0.02 0.02 0.05 0.05 0.1 0.1 0.3 0.3 0.5 0.5)
 seed=(1 2 1 2 1 2 1 2 1 2)
-preparation=(0.5 0.5 1 1 1 1 2 2 2 2)
-measured=(6 6 14 14 4 4 50 50 36 36)
+preparation=(1 1 1 1 1 1 2 2 2 2)
+measured=(8 8 4 4 4 4 30 30 26 26)
 steps=()
 for k in "${!I[@]}"; do
   steps+=("$(/usr/bin/python3 -c "print(round(${measured[$k]} * 1115 / ${I[$k]}))")")
