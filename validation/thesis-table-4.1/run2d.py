@@ -134,6 +134,31 @@ def fit(case, P, d, lam, start, run_allowed=True):
     return j, run, pts
 
 
+def mesh(run):
+    """The fit's cells (r x z): the file's unless run2d.py's --set changed them."""
+    n = {"Number of cells": 30, "Number of cells along z": 20}  # fit-thesis-cell-bottom.prm
+    cmd = run.get("command", [])
+    if not cmd:  # not run
+        return ""
+    for a, b in zip(cmd, cmd[1:]):
+        if a == "--set" and b.startswith("Discretization/Number of cells"):
+            key, value = b.split("/", 1)[1].split("=", 1)
+            n[key.strip()] = int(value)
+    return "%d x %d" % (n["Number of cells"], n["Number of cells along z"])
+
+
+def best_in_log(case):
+    """The best A of a fit that stopped, from its progress log: (A, misfit) or None."""
+    log = os.path.join(args.output, variant, case, "fit.log")
+    best = None
+    if os.path.exists(log):
+        for q in open(log):
+            if q.startswith("granulo fit: evaluation") and "(best so far)" in q:
+                best = (float(q.split("Nonlocal amplitude = ")[1].split(";")[0]),
+                        float(q.split("misfit ")[1].split(" ")[0]))
+    return best
+
+
 rows = []
 start = 0.48 if args.start is None else args.start
 chosen = [tuple(float(v) for v in c.split(":")) for c in args.cases.split(",") if c]
@@ -158,6 +183,9 @@ for k, P in enumerate(sorted(table)):
                     msg = "stopped by hand after %.0f s of CPU, unfinished" % run["cpu_s"]
                 elif "Fit: " in msg:
                     msg = msg.split("Fit: ", 1)[1]
+                    best = best_in_log(case)
+                    if best:
+                        msg += " (best A %.4f, misfit %.6g)" % best
                 res[tag] = dict(failed=msg, run=run, solves=run.get("forward_solves", ""),
                                 newton=run.get("newton_iterations", ""))
                 continue
@@ -180,7 +208,8 @@ for k, P in enumerate(sorted(table)):
                                  (ratio, lam, res["mid"]["A"]))
         ok = [res[t] for t in res if "A" in res[t]]
         xi = [t["xi"] for t in ok]
-        row = dict(P_kPa=P, size_ratio=ratio, d_mm=d * 1e3, lambda_mm=lam, lambda_err_mm=err)
+        row = dict(P_kPa=P, size_ratio=ratio, d_mm=d * 1e3, lambda_mm=lam, lambda_err_mm=err,
+                   cells=mesh(res["mid"]["run"]) if "run" in res.get("mid", {}) else "")
         for tag in ("mid", "lo", "hi"):
             t = res.get(tag, {})
             pre = "" if tag == "mid" else tag + "_"
@@ -226,8 +255,8 @@ def g(v, fmt):
 
 with open(os.path.join(here, "results-2d%s.md" % suffix), "w") as f:
     f.write("| P [kPa] | d_L/d_S | d [mm] | lambda [mm] | A (95 % of the fit) | A at lambda -+ err "
-            "| xi/d at 1.1 mu_s (95 % of the fit) [range of lambda -+ err] | rms ln misfit | forward solves, Newton its, CPU [s] (wall [s], load) "
-            "| xi/d = 3.2 +- 0.4 overlaps |\n|---|---|---|---|---|---|---|---|---|---|\n")
+            "| xi/d at 1.1 mu_s (95 % of the fit) [range of lambda -+ err] | rms ln misfit | cells (r x z) | forward solves, Newton its, CPU [s] (wall [s], load) "
+            "| xi/d = 3.2 +- 0.4 overlaps |\n|---|---|---|---|---|---|---|---|---|---|---|\n")
     for r in rows:
         fails = "; ".join(("%s not run" if r[("" if t == "mid" else t + "_") + "failed"] == "not run"
                            else "%s failed: %s") % ((t,) if r[("" if t == "mid" else t + "_") +
@@ -235,7 +264,7 @@ with open(os.path.join(here, "results-2d%s.md" % suffix), "w") as f:
                                                     (t, r[("" if t == "mid" else t + "_") + "failed"]))
                           for t in ("mid", "lo", "hi")
                           if r[("" if t == "mid" else t + "_") + "failed"])
-        f.write("| %d | %g | %.2f | %.1f +- %.1f | %s (%s .. %s) | %s, %s | %s (%s .. %s) [%s .. %s] | %s | "
+        f.write("| %d | %g | %.2f | %.1f +- %.1f | %s (%s .. %s) | %s, %s | %s (%s .. %s) [%s .. %s] | %s | %s | "
                 "%s, %s, %s (%s, %s) | %s |\n" % (
                     r["P_kPa"], r["size_ratio"], r["d_mm"], r["lambda_mm"], r["lambda_err_mm"],
                     g(r["A"], "%.3f"), g(r.get("A_ci95_low", float("nan")), "%.3f"),
@@ -246,7 +275,7 @@ with open(os.path.join(here, "results-2d%s.md" % suffix), "w") as f:
                     g(r["xi_over_d_low"] if r["lo_A"] == r["lo_A"] or r["hi_A"] == r["hi_A"]
                       else float("nan"), "%.2f"),
                     g(r["xi_over_d_high"] if r["lo_A"] == r["lo_A"] or r["hi_A"] == r["hi_A"]
-                      else float("nan"), "%.2f"), g(r["rms_ln_misfit"], "%.2f"),
+                      else float("nan"), "%.2f"), g(r["rms_ln_misfit"], "%.2f"), r["cells"] or "-",
                     r["forward_solves"], r["newton_iterations"], r["cpu_s"], r["wall_s"], r["load"],
                     ("yes" if r["consistent_with_3p2"] else "no" if r["A"] == r["A"] else "-") +
                     ("; " + fails if fails else "")))
@@ -268,7 +297,10 @@ one_d, two_d, two_d_wb = (read("results.csv"), read("results-2d.csv"),
 
 def cell(r, lo="A_low", hi="A_high"):
     if not r or r["A"] in ("", "nan"):
-        return "not run" if not r else "failed: " + r.get("failed", "")
+        if not r or r.get("failed", "") == "not run":
+            return "not run"
+        return "failed: " + r.get("failed", "") + (" (%s cells)" % r["cells"]
+                                                   if r.get("cells") else "")
     a = "%.3f" % float(r["A"])
     if r.get(lo, "") not in ("", "nan") and r.get(hi, "") not in ("", "nan"):
         a += " (%.3f .. %.3f)" % (float(r[lo]), float(r[hi]))
@@ -277,6 +309,8 @@ def cell(r, lo="A_low", hi="A_high"):
     a += ", xi/d %.2f" % float(r["xi_over_d"])
     if "rms_ln_misfit" in r:
         a += ", rms %.2f" % float(r["rms_ln_misfit"])
+    if r.get("cells"):
+        a += ", %s cells" % r["cells"]
     return a
 
 
