@@ -181,6 +181,10 @@ for k, P in enumerate(sorted(table)):
                 msg = run["message"]
                 if run.get("exit_code", 0) < 0 or not msg:
                     msg = "stopped by hand after %.0f s of CPU, unfinished" % run["cpu_s"]
+                    best = best_in_log(case)
+                    if best:
+                        msg += " (%d forward solves, best A %.4f, misfit %.6g)" % (
+                            run.get("forward_solves", 0), best[0], best[1])
                 elif "Fit: " in msg:
                     msg = msg.split("Fit: ", 1)[1]
                     best = best_in_log(case)
