@@ -18,7 +18,6 @@
 
 #include <algorithm>
 #include <iostream>
-#include <limits>
 
 namespace granulo::fem
 {
@@ -26,11 +25,6 @@ namespace granulo::fem
 
   namespace
   {
-    /// The largest cell, in units of A d, on which a continuation stage at
-    /// the non-local amplitude A converges: about 9 (split-bottom cell,
-    /// README hard cases); 8 for a margin.
-    constexpr double largest_cell_in_A_d = 8.;
-
     /// 2D on more than one MPI process, or when asked for: the distributed
     /// problem.
     bool use_distributed_mesh(const ProblemParameters &p)
@@ -187,37 +181,10 @@ namespace granulo::fem
     // continuation from the initial guess that the first (coarse) mesh
     // needs. If Newton fails from it, the configured strategy is run from
     // the initial guess on that mesh.
-    //
-    // Amplitude ladder: a small A makes a thin shear band (in the
-    // split-bottom cell its width scales with A d), and a continuation
-    // stage only converges where the cells are at most about 9 A d
-    // (README, hard cases). So when the requested A is below what the
-    // starting mesh resolves, the first mesh is solved at the A it
-    // resolves, and each refinement cycle, which halves the cells of the
-    // band, halves A (continuation from the carried-over solution) until
-    // the requested A is reached; then the configured cycles follow.
     Timer               timer;
     const auto         &refinement = params.mesh_refinement;
     const auto         &sp         = params.solver;
-    const double        A_target   = params.rheology.A;
-    const double        A_resolved =
-      nonlocal() ? smallest_cell_extent() /
-                     (largest_cell_in_A_d * params.material.grain_diameter) :
-                   0.;
-    double       A = std::max(A_target, A_resolved);
-    unsigned int ladder_cycles = 0;
-    for (double a = A; a > A_target; a = std::max(A_target, a / 2.))
-      ++ladder_cycles;
-    if (ladder_cycles > 0 && nonlinear_problem().verbose())
-      std::cout << "  amplitude ladder: A = " << A_target
-                << " needs cells of at most about "
-                << largest_cell_in_A_d * A_target *
-                     params.material.grain_diameter
-                << " m; the starting mesh (smallest cell "
-                << smallest_cell_extent() << " m) is solved at A = " << A
-                << ", and A is halved with each of the first "
-                << ladder_cycles << " refinement cycles" << std::endl;
-    SolveReport         total      = solve_on_current_mesh(A);
+    SolveReport         total      = solve_on_current_mesh();
     NonlinearProblem   &nl         = nonlinear_problem();
     const auto          record     = [&](const SolveReport &r, const bool carried) {
       MeshCycle c;
@@ -231,7 +198,7 @@ namespace granulo::fem
     record(total, false);
     unsigned int linear_solves = total.linear_solves;
     for (unsigned int cycle = 0;
-         cycle < refinement.cycles + ladder_cycles && total.converged; ++cycle)
+         cycle < refinement.cycles && total.converged; ++cycle)
       {
         bool refined = false;
         if constexpr (dim == 2)
@@ -245,21 +212,8 @@ namespace granulo::fem
                     << " cells, " << n_dofs() << " unknowns" << std::endl;
         Timer cycle_timer;
         reset_linear_solves();
-        // first the carried-over solution converged on the new mesh at its
-        // A, then (amplitude ladder) A lowered from there
-        const double A_before = A;
-        A                     = std::max(A_target, A / 2.);
-        SolveReport r =
-          newton::iterate(nl, A < A_before ? 1e-2 : sp.tolerance,
-                          sp.max_iterations, true);
-        if (r.converged && A < A_before)
-          {
-            const SolveReport lowered =
-              continuation::lower_amplitude(nl, sp, A_before, A, 1e-2);
-            append_stage(r, lowered);
-            r.converged      = lowered.converged;
-            r.failure_reason = lowered.failure_reason;
-          }
+        SolveReport r = newton::iterate(nl, sp.tolerance,
+                                        sp.max_iterations, true);
         r.wall_time_s   = cycle_timer.wall_time();
         bool carried    = true;
         linear_solves += nl.linear_solves();
@@ -272,7 +226,7 @@ namespace granulo::fem
                         << std::endl;
             append_stage(total, r);
             nl.set_initial_guess();
-            r       = solve_on_current_mesh(A);
+            r       = solve_on_current_mesh();
             carried = false;
             linear_solves += r.linear_solves;
           }
@@ -281,16 +235,6 @@ namespace granulo::fem
         total.failure_reason = r.failure_reason;
         record(r, carried);
       }
-    if (total.converged && A > A_target)
-      {
-        total.converged      = false;
-        total.failure_reason = "the cell budget (Mesh refinement/Maximum "
-                               "number of cells) was reached at A = " +
-                               format_number(A) +
-                               ", before the requested non-local amplitude " +
-                               format_number(A_target);
-      }
-    nl.set_amplitude(A_target);
     if (total.converged && physics->hit_jop_cap)
       {
         total.converged = false;
@@ -305,29 +249,8 @@ namespace granulo::fem
   }
 
   template <int dim>
-  double SteadySolver<dim>::smallest_cell_extent() const
+  SolveReport SteadySolver<dim>::solve_on_current_mesh()
   {
-    const auto smallest = [](const auto &tria) {
-      double h = std::numeric_limits<double>::max();
-      for (const auto &cell : tria.active_cell_iterators())
-        if (cell->is_locally_owned())
-          for (unsigned int d = 0; d < cell->dimension; ++d)
-            h = std::min(h, cell->extent_in_direction(d));
-      return h;
-    };
-    if (distributed_problem)
-      return Utilities::MPI::min(
-        smallest(
-          as_distributed(*distributed_problem).dofs().get_triangulation()),
-        MPI_COMM_WORLD);
-    return smallest(problem->dofs().get_triangulation());
-  }
-
-  template <int dim>
-  SolveReport SteadySolver<dim>::solve_on_current_mesh(double A_target)
-  {
-    if (A_target < 0.)
-      A_target = params.rheology.A;
     Timer timer;
     reset_linear_solves();
     NonlinearProblem    &nl       = nonlinear_problem();
@@ -364,7 +287,7 @@ namespace granulo::fem
             NonlinearSolverParameters remaining = sp;
             remaining.max_iterations -= report.iterations;
             const SolveReport fallback = continuation::solve_nonlocal(
-              nl, remaining, A_target,
+              nl, remaining, params.rheology.A,
               params.material.grain_diameter);
             append_stage(report, fallback);
             report.converged           = fallback.converged;
@@ -380,7 +303,7 @@ namespace granulo::fem
       // only needs to bring the next one into Newton's reach: 1e-2 in 2D
       // saves 4-7 of its iterations (split-bottom example 24 -> 20, thesis
       // cell 17 -> 10); 1D keeps 1e-6 (its references and counts).
-      report = continuation::solve_nonlocal(nl, sp, A_target,
+      report = continuation::solve_nonlocal(nl, sp, params.rheology.A,
                                             params.material.grain_diameter,
                                             dim == 1, dim == 1 ? 1e-6 : 1e-2);
     report.from_shooting        = shot && !fell_back;

@@ -25,17 +25,6 @@ namespace granulo::fem
                                bool   shorten_on_rejection = true,
                                double stage_tolerance      = 1e-6);
 
-    /// Non-local model, from the converged state of the problem at
-    /// amplitude @p A_from (a solution carried over from a coarser mesh):
-    /// continuation in A alone down to @p A_to, geometric steps that are
-    /// halved when a stage fails and grow when it converges fast, with the
-    /// fluidity predictor; stages before the last to @p stage_tolerance.
-    SolveReport lower_amplitude(NonlinearProblem                &problem,
-                                const NonlinearSolverParameters &solver,
-                                double                           A_from,
-                                double                           A_to,
-                                double stage_tolerance);
-
     /// Local model: continuation in the yield-stress regularisation I_reg
     /// from 1e-2 down to @p target by factors of 10.
     SolveReport solve_local(NonlinearProblem                &problem,

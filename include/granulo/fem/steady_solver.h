@@ -111,11 +111,8 @@ namespace granulo::fem
     const ProblemParameters &parameters() const { return params; }
 
   private:
-    /// The configured strategy from the initial guess on the current mesh,
-    /// to the non-local amplitude @p A_target (negative: the configured A).
-    SolveReport solve_on_current_mesh(double A_target = -1.);
-    /// 2D: the smallest cell extent of the mesh (all processes).
-    double smallest_cell_extent() const;
+    /// The configured strategy from the initial guess on the current mesh.
+    SolveReport solve_on_current_mesh();
     /// Adaptive refinement (2D): solve, refine, carry over, Newton again.
     SolveReport solve_adaptively();
 
