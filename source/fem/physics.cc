@@ -223,6 +223,8 @@ namespace granulo::fem
                 const double a     = s * grad_omega[q].norm() * inv_g;
                 const double mu = std::sqrt(a * a + mu_smoothing * mu_smoothing);
                 mu_q[q]         = mu;
+                if (!matrix)
+                  continue; // residual only: no derivatives
                 // s^2 / g^2 overflows below g ~ 1e-154 (an iterate under
                 // the fluidity floor): (s / g)^2 / mu as (s / g) (s / g / mu)
                 const Tensor<1, dim> dmu_dgrad =
@@ -237,14 +239,14 @@ namespace granulo::fem
               }
             const std::vector<double> &h_of_mu =
               frozen_stress_ratio ? frozen_h : h_values;
-            if (cell_mu.active())
+            const bool derivatives = matrix && !frozen_stress_ratio;
+            if (derivatives && cell_mu.active())
               for (unsigned int j = 0; j < dofs_per_cell; ++j)
                 if (component[j] == h_component)
                   for (unsigned int q = 0; q < n_q; ++q)
                     shape_h[j][q] = fe_values.shape_value(j, q);
-            cell_mu.reinit(mu_q, h_of_mu, JxW,
-                           frozen_stress_ratio ? nullptr : &dmu_q,
-                           frozen_stress_ratio ? nullptr : &shape_h);
+            cell_mu.reinit(mu_q, h_of_mu, JxW, derivatives ? &dmu_q : nullptr,
+                           derivatives ? &shape_h : nullptr);
           }
 
         for (unsigned int q = 0; q < n_q; ++q)
