@@ -214,10 +214,7 @@ namespace granulo::fem::distributed_postprocessing
     const auto   u  = problem.ghosted_solution();
     DataOut<dim> data_out;
     data_out.attach_dof_handler(problem.dofs());
-    std::vector<std::string> names = {"omega_relative"};
-    if (problem.nonlocal())
-      names.push_back("log_g");
-    data_out.add_data_vector(u, names);
+    data_out.add_data_vector(u, postprocessing::unknown_names(problem.nonlocal()));
     const postprocessing::DerivedFields<dim, DistributedProblem<dim>> derived(
       problem);
     data_out.add_data_vector(u, derived);

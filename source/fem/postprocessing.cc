@@ -155,16 +155,6 @@ namespace granulo::fem::postprocessing
 
   namespace
   {
-    /// The (r, z) fields revolved about the z axis (DataOutRotation turns a
-    /// 2D domain about its second coordinate): solution_3d.vtu/.pvd.
-    /// Names of the unknowns in the VTU files.
-    std::vector<std::string> unknown_names(const bool nonlocal)
-    {
-      if (nonlocal)
-        return {"omega_relative", "log_g"};
-      return {"omega_relative"};
-    }
-
     /// Writes the patches of @p data_out to STEM.vtu with its STEM.pvd.
     template <typename DataOutType>
     void write_vtu_with_pvd(const DataOutType &data_out,

@@ -11,6 +11,14 @@
 
 namespace granulo::fem::postprocessing
 {
+  /// Names of the unknowns in the VTU files (serial and distributed).
+  inline std::vector<std::string> unknown_names(const bool nonlocal)
+  {
+    if (nonlocal)
+      return {"omega_relative", "log_g"};
+    return {"omega_relative"};
+  }
+
   /// The derived fields of every output point: omega (absolute), v_theta
   /// (or v_x), g, mu, I, P, gamma_dot, phi.
   template <int dim, typename ProblemType>
