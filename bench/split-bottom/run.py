@@ -21,6 +21,7 @@ prints the Markdown table of the README.
 import csv
 import json
 import os
+import re
 import shutil
 import subprocess
 import sys
@@ -43,8 +44,12 @@ def fixed(n_r, n_z):
     return mesh(n_r, n_z) + ["--set", "Mesh refinement/Type=fixed"]
 
 
-def adaptive(n_r, n_z, cycles, fraction=0.3, weight=1.0, coarsening=0.02, budget=20000):
-    return mesh(n_r, n_z) + [
+def adaptive(n_r, n_z, cycles, fraction=0.3, weight=1.0, coarsening=0.02, budget=20000, degree=None,
+             height=None):
+    deg = [] if degree is None else ["--set", "Discretization/Degree=%d" % degree]
+    if height is not None:
+        deg += ["--set", "Geometry/Height=%g" % height]
+    return mesh(n_r, n_z) + deg + [
         "--set", "Mesh refinement/Type=adaptive",
         "--set", "Mesh refinement/Refinement cycles=%d" % cycles,
         "--set", "Mesh refinement/Refinement fraction=%g" % fraction,
@@ -67,12 +72,16 @@ GMRES_AMG = DISTRIBUTED + ["--set", "Parallel/Linear solver=gmres",
                            "--set", "Parallel/Preconditioner=amg"]
 
 # name: (--set list, MPI ranks or 0 for a plain serial run)
-# Every sequence starts at the bundled 40 x 30 mesh (20 x 15 stalls: README
-# hard cases); the reference is that mesh refined uniformly three times
-# (320 x 240 cells), each mesh started from the one before.
+# The reference is the bundled 40 x 30 mesh refined uniformly three times
+# (320 x 240 cells), each mesh started from the one before. Since the cell
+# stress ratio (2026-12-25) 20 x 15 and 10 x 8 converge too; adaptive runs
+# from any start are the names that case() spells.
 CASES = {}
-for n_r, n_z in ((40, 30), (80, 60)):
+for n_r, n_z in ((20, 15), (40, 30), (80, 60), (40, 60), (80, 30), (56, 42), (64, 48), (96, 72)):
     CASES["fixed-%dx%d" % (n_r, n_z)] = (fixed(n_r, n_z), 0)
+# uniform meshes between those of the 20 x 15 family (the uniform error curve)
+for n_r, n_z in ((56, 42), (64, 48), (96, 72)):
+    CASES["uniform-%dx%d-c1" % (n_r, n_z)] = (uniform_cycles(n_r, n_z, 1), 0)
 CASES["graded-60x30"] = (fixed(60, 30) + GRADED, 0)
 for c in range(1, 3):
     CASES["uniform-40x30-c%d" % c] = (uniform_cycles(40, 30, c), 0)
@@ -84,6 +93,11 @@ for w in (0.0, 0.1):
 for f in (0.15, 0.5):
     for c in range(2, 6):
         CASES["adaptive-w0-f%g-40x30-c%d" % (f, c)] = (adaptive(40, 30, c, fraction=f, weight=0.0), 0)
+# degree 3: the uniform sequence from 20 x 15 (20 x 15, 40 x 30, 80 x 60, 160 x 120)
+P3 = ["--set", "Discretization/Degree=3"]
+CASES["fixed-p3-20x15"] = (fixed(20, 15) + P3, 0)
+for c in range(1, 4):
+    CASES["uniform-p3-20x15-c%d" % c] = (uniform_cycles(20, 15, c, budget=200000) + P3, 0)
 CASES["graded-60x30-c1"] = (uniform_cycles(60, 30, 1) + GRADED, 0)
 # the bundled set-up (two adaptive cycles from 40 x 30, omega indicator)
 CASES["bundled"] = ([], 0)
@@ -95,6 +109,30 @@ CASES[REFERENCE] = (uniform_cycles(40, 30, 3, budget=200000), 0)
 CASES["fixed-40x30-np2-mumps"] = (fixed(40, 30), 2)
 CASES["fixed-40x30-np2-gmres-amg"] = (fixed(40, 30) + GMRES_AMG, 2)
 CASES["fixed-40x30-np1-gmres-amg"] = (fixed(40, 30) + GMRES_AMG, 1)
+
+
+PATTERN = re.compile(r"adaptive-w(?P<w>[0-9.]+)(-f(?P<f>[0-9.]+))?(-k(?P<k>[0-9.]+))?"
+                     r"(-b(?P<b>[0-9]+))?(-p(?P<p>[0-9]))?(-H(?P<H>[0-9]+))?-(?P<nr>[0-9]+)x(?P<nz>[0-9]+)-c(?P<c>[0-9]+)$")
+
+
+def case(name):
+    """the entry of CASES, or, for a name adaptive-wW[-fF][-kK][-bB][-pP][-HMM]-NRxNZ-cC
+    not in CASES, the adaptive run it spells: Fluidity weight W, Refinement
+    fraction F (0.3), Coarsening fraction K (0.02), cell budget B (20000),
+    degree P (the file's), fill height MM in mm (the file's 30), starting
+    mesh NR x NZ, C cycles (errors against the H = 30 mm reference mean
+    something only at H = 30 mm)"""
+    if name in CASES:
+        return CASES[name]
+    m = PATTERN.match(name)
+    if not m:
+        sys.exit("unknown case " + name)
+    g = m.groupdict()
+    return (adaptive(int(g["nr"]), int(g["nz"]), int(g["c"]),
+                     fraction=float(g["f"] or 0.3), weight=float(g["w"]),
+                     coarsening=float(g["k"] or 0.02), budget=int(g["b"] or 20000),
+                     degree=int(g["p"]) if g["p"] else None,
+                     height=int(g["H"]) * 1e-3 if g["H"] else None), 0)
 
 
 def read_profile(path):
@@ -173,7 +211,7 @@ if __name__ == "__main__":
                 old = [r for r in csv.DictReader(f) if r["case"] not in names]
         rows = old
         for n in names:
-            sets, ranks = CASES[n]
+            sets, ranks = case(n)
             rows.append(run(granulo, n, sets, ranks, []))
             with open(path, "w", newline="") as f:
                 keys = []
