@@ -43,6 +43,14 @@ namespace granulo::fem
                       "omega indicator (omega relative to the wall-speed "
                       "scale) in eta^2 = eta_omega^2 + w^2 eta_lng^2, >= 0 "
                       "[-]; 0 refines on omega alone.");
+    prm.declare_entry("Intermediate tolerance", "1e-3", Patterns::Double(0., 1.),
+                      "adaptive: Newton tolerance (the measure of Nonlinear "
+                      "solver/Tolerance) of every mesh but the last, 0 to 1 "
+                      "[-]; their solutions only choose the cells to refine "
+                      "and start the next mesh, so converging them to round-"
+                      "off costs iterations that change nothing (split-"
+                      "bottom example: same meshes, torques to 12 digits). "
+                      "0: the solver's Tolerance on every mesh.");
     prm.leave_subsection();
   }
 
@@ -56,6 +64,7 @@ namespace granulo::fem
     coarsening_fraction = prm.get_double("Coarsening fraction");
     max_cells           = prm.get_integer("Maximum number of cells");
     fluidity_weight     = prm.get_double("Fluidity weight");
+    intermediate_tolerance = prm.get_double("Intermediate tolerance");
     prm.leave_subsection();
     core::require(refinement_fraction + coarsening_fraction <= 1., filename,
                   "Mesh refinement/Coarsening fraction",

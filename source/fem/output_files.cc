@@ -145,6 +145,7 @@ namespace granulo::fem::output_files
              {"n_dofs", c.n_dofs},
              {"newton_iterations", c.iterations},
              {"from_previous_mesh", c.from_previous_mesh},
+             {"tolerance", c.tolerance},
              {"wall_time_s", c.wall_time_s}});
         summary["mesh"] = mesh;
         summary["junction_ramp_width_m"] =

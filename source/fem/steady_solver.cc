@@ -181,9 +181,19 @@ namespace granulo::fem
     // continuation from the initial guess that the first (coarse) mesh
     // needs. If Newton fails from it, the configured strategy is run from
     // the initial guess on that mesh.
+    //
+    // Every mesh but the last is solved to the Intermediate tolerance only
+    // (the strategies read params.solver, which is restored at the end).
     Timer               timer;
     const auto         &refinement = params.mesh_refinement;
     const auto         &sp         = params.solver;
+    const double        final_tolerance = sp.tolerance;
+    const double        intermediate_tolerance =
+      refinement.intermediate_tolerance > 0 ?
+        std::max(refinement.intermediate_tolerance, final_tolerance) :
+        final_tolerance;
+    params.solver.tolerance =
+      refinement.cycles > 0 ? intermediate_tolerance : final_tolerance;
     SolveReport         total      = solve_on_current_mesh();
     NonlinearProblem   &nl         = nonlinear_problem();
     const auto          record     = [&](const SolveReport &r, const bool carried) {
@@ -192,6 +202,7 @@ namespace granulo::fem
       c.n_dofs             = n_dofs();
       c.iterations         = r.iterations;
       c.from_previous_mesh = carried;
+      c.tolerance          = sp.tolerance;
       c.wall_time_s        = r.wall_time_s;
       total.mesh_cycles.push_back(c);
     };
@@ -206,7 +217,30 @@ namespace granulo::fem
                       mesh_refinement::refine(as_distributed(nl), refinement) :
                       mesh_refinement::refine(*problem, refinement);
         if (!refined)
-          break; // the cell budget is reached
+          {
+            // the cell budget is reached: this mesh is the last, and its
+            // solution goes on to the final tolerance
+            if (sp.tolerance > final_tolerance)
+              {
+                params.solver.tolerance = final_tolerance;
+                Timer       last_timer;
+                reset_linear_solves();
+                SolveReport r = newton::iterate(nl, final_tolerance,
+                                                sp.max_iterations, true);
+                linear_solves += nl.linear_solves();
+                append_stage(total, r);
+                total.converged      = r.converged;
+                total.failure_reason = r.failure_reason;
+                auto &last           = total.mesh_cycles.back();
+                last.iterations += r.iterations;
+                last.tolerance   = final_tolerance;
+                last.wall_time_s += last_timer.wall_time();
+              }
+            break;
+          }
+        params.solver.tolerance = cycle + 1 == refinement.cycles ?
+                                    final_tolerance :
+                                    intermediate_tolerance;
         if (nl.verbose())
           std::cout << "  refinement cycle " << cycle + 1 << ": " << n_cells()
                     << " cells, " << n_dofs() << " unknowns" << std::endl;
@@ -243,6 +277,7 @@ namespace granulo::fem
           "mesh: the imposed wall speed needs mu >= mu_2 (reduce the speed or "
           "raise mu_2)";
       }
+    params.solver.tolerance = final_tolerance;
     total.linear_solves = linear_solves;
     total.wall_time_s   = timer.wall_time();
     return total;

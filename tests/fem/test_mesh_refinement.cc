@@ -148,3 +148,57 @@ TEST(MeshRefinement, CreepingRegionTurningWithAWallSurvivesTheTransfer)
   EXPECT_TRUE(r.mesh_cycles[1].from_previous_mesh);
   EXPECT_LE(r.mesh_cycles[1].iterations, 8u);
 }
+
+// Every mesh but the last is solved to Intermediate tolerance (default
+// 1e-3): in fewer iterations, and the torques change far less than the
+// discretisation error. The marking takes a fixed fraction of the cells,
+// so the meshes have the same sizes; a cell whose indicator ties with the
+// threshold can change sides (here 1e-4 and 1e-3 give the same meshes, and
+// torques within 6.4e-6 relative of the tight solve's, against 2e-3
+// between this last mesh and uniform 120 x 80: bottom 12.62971 vs 12.6058).
+TEST(MeshRefinement, IntermediateMeshesToALooserToleranceSaveIterations)
+{
+  auto with = [](const std::string &tolerance) {
+    auto overrides = coarse_adaptive;
+    overrides.push_back("Mesh refinement/Intermediate tolerance=" + tolerance);
+    return solve(overrides);
+  };
+  const Result tight = with("0"), loose = with("1e-3");
+  ASSERT_EQ(loose.report.mesh_cycles.size(), 4u);
+  ASSERT_EQ(tight.report.mesh_cycles.size(), 4u);
+  const double final_tolerance =
+    read_prm("prm/thesis-cell.prm", coarse_adaptive).solver.tolerance;
+  for (unsigned int c = 0; c < 4; ++c)
+    {
+      EXPECT_EQ(loose.report.mesh_cycles[c].n_dofs,
+                tight.report.mesh_cycles[c].n_dofs);
+      EXPECT_EQ(loose.report.mesh_cycles[c].tolerance,
+                c < 3 ? 1e-3 : final_tolerance);
+      EXPECT_EQ(tight.report.mesh_cycles[c].tolerance, final_tolerance);
+    }
+  EXPECT_LT(loose.report.iterations, tight.report.iterations);
+  for (const auto &t : tight.torques)
+    EXPECT_NEAR(loose.torques.at(t.first), t.second, 1e-4 * std::abs(t.second))
+      << t.first;
+}
+
+// When the cell budget stops the refinement before the last cycle, the
+// mesh it stops on is the last: its solution goes on to the solver's
+// tolerance (the torques balance as on any converged mesh).
+TEST(MeshRefinement, TheMeshTheCellBudgetStopsOnIsConvergedFully)
+{
+  auto overrides = coarse_adaptive;
+  overrides.push_back("Mesh refinement/Maximum number of cells=100");
+  const Result r = solve(overrides);
+  ASSERT_LT(r.report.mesh_cycles.size(), 4u);
+  ASSERT_GE(r.report.mesh_cycles.size(), 2u);
+  EXPECT_EQ(r.report.mesh_cycles.back().tolerance,
+            read_prm("prm/thesis-cell.prm", overrides).solver.tolerance);
+  double sum = 0, largest = 0;
+  for (const auto &t : r.torques)
+    {
+      sum += t.second;
+      largest = std::max(largest, std::abs(t.second));
+    }
+  EXPECT_LT(std::abs(sum) / largest, 1e-9);
+}

@@ -35,6 +35,8 @@ namespace granulo::fem
     double       coarsening_fraction = 0.02;
     unsigned int max_cells           = 20000;
     double       fluidity_weight     = 1.;
+    /// Tolerance of every mesh but the last (0: the solver's Tolerance).
+    double       intermediate_tolerance = 1e-3;
 
     bool adaptive() const { return type == Type::adaptive; }
 

@@ -15,6 +15,8 @@ namespace granulo::fem
     /// The cycle started from the solution carried over from the previous
     /// mesh (false: from the initial guess, by the configured strategy).
     bool         from_previous_mesh = false;
+    /// The Newton tolerance this mesh was solved to.
+    double       tolerance          = 0;
     double       wall_time_s        = 0;
   };
 
