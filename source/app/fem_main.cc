@@ -10,6 +10,7 @@
 #include <granulo/core/input_error.h>
 #include <granulo/core/parameter_io.h>
 #include <granulo/fem/commands.h>
+#include <granulo/fem/timing.h>
 
 #include <csignal>
 #include <cstdlib>
@@ -39,6 +40,10 @@ int main(int argc, char **argv)
 {
   // See main.cc: a write past ulimit -f fails with EFBIG, reported.
   std::signal(SIGXFSZ, SIG_IGN);
+  // exec of granulo, its restart and the exec of this executable, loading
+  // the shared libraries
+  granulo::fem::timing::phases()["start-up (exec, libraries)"].wall_s =
+    granulo::fem::timing::process_age_s();
   // MPI (and p4est, Trilinos) for the distributed 2D solver, when started
   // by an MPI launcher (mpirun -np N granulo ...: `granulo` execs this
   // executable in place, so the launcher's environment is ours). A serial
@@ -52,8 +57,11 @@ int main(int argc, char **argv)
   int  mpi_argc = 1;
   std::unique_ptr<dealii::Utilities::MPI::MPI_InitFinalize> mpi;
   if (under_mpi_launcher)
-    mpi = std::make_unique<dealii::Utilities::MPI::MPI_InitFinalize>(mpi_argc,
-                                                                     argv, 1);
+    {
+      const granulo::fem::timing::Scope scope("MPI init");
+      mpi = std::make_unique<dealii::Utilities::MPI::MPI_InitFinalize>(mpi_argc,
+                                                                       argv, 1);
+    }
   const std::vector<std::string> args(argv + 1, argv + argc);
   const auto                     commands = fem_commands();
   const auto find = [&](const std::string &name) -> const granulo::core::Command * {

@@ -13,6 +13,7 @@ add_library(granulo_fem STATIC
   mesh_refinement.cc
   parallel_parameters.cc
   distributed_problem.cc
+  mumps_solver.cc
   distributed_postprocessing.cc
   nonlinear/solve_report.cc
   nonlinear/newton.cc
@@ -28,7 +29,13 @@ add_library(granulo_fem STATIC
   postprocessing.cc
   output_files.cc
   steady_solver.cc
-  solve_command.cc)
+  solve_command.cc
+  timing.cc)
 granulo_setup_target(granulo_fem)
+# MUMPS directly (mumps_solver.cc): Debian's libmumps-dev, which Trilinos's
+# Amesos is built on
+find_library(GRANULO_DMUMPS_LIBRARY dmumps REQUIRED)
+find_path(GRANULO_DMUMPS_INCLUDE dmumps_c.h REQUIRED)
+target_include_directories(granulo_fem SYSTEM PRIVATE ${GRANULO_DMUMPS_INCLUDE})
 target_link_libraries(granulo_fem granulo_core_dealii granulo_core nlohmann_json::nlohmann_json
-  LAPACK::LAPACK)
+  LAPACK::LAPACK ${GRANULO_DMUMPS_LIBRARY})

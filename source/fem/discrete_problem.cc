@@ -14,6 +14,7 @@
 
 #include <granulo/fem/banded_lu.h>
 #include <granulo/fem/discrete_problem.h>
+#include <granulo/fem/timing.h>
 
 #include <algorithm>
 #include <cmath>
@@ -38,6 +39,7 @@ namespace granulo::fem
   template <int dim>
   void DiscreteProblem<dim>::setup()
   {
+    const timing::Scope scope("setup/mesh and dofs");
     scene.make_grid(triangulation);
     setup_dofs();
   }
@@ -45,6 +47,7 @@ namespace granulo::fem
   template <int dim>
   void DiscreteProblem<dim>::setup_dofs()
   {
+    const timing::Scope scope("setup dofs");
     const unsigned int n_components = nonlocal() ? 2 : 1;
     finite_element = std::make_unique<FESystem<dim>>(
       FE_Q<dim>(params.discretization.degree), n_components);
@@ -150,6 +153,7 @@ namespace granulo::fem
   template <int dim>
   void DiscreteProblem<dim>::refine_marked_cells()
   {
+    const timing::Scope scope("refinement/refine and transfer");
     SolutionTransfer<dim, VectorType> transfer(dof_handler);
     triangulation.prepare_coarsening_and_refinement();
     // the unknown and its lift apart (adopt_transferred_iterate)
@@ -175,6 +179,7 @@ namespace granulo::fem
                                                VectorType       &R,
                                                const VectorType *frozen_stress) const
   {
+    const timing::Scope scope("assemble residual");
     physics.template assemble<SparseMatrix<double>>(dof_handler,
                                                     *finite_element, u,
                                                     &constraints(frozen),
@@ -189,6 +194,7 @@ namespace granulo::fem
                                                const VectorType *frozen_stress,
                                                const bool record_diagonal)
   {
+    const timing::Scope scope("assemble jacobian");
     const auto &c = constraints(frozen);
     physics.assemble(dof_handler, *finite_element, u, &c, &system_matrix, R,
                      frozen_stress, rigid_lift());
@@ -203,6 +209,7 @@ namespace granulo::fem
                                               const VectorType &R,
                                               VectorType       &delta)
   {
+    const timing::Scope scope("linear solve");
     const auto &c = constraints(frozen);
     if (banded)
       {

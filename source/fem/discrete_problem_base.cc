@@ -8,6 +8,7 @@
 #include <deal.II/numerics/vector_tools.h>
 
 #include <granulo/fem/discrete_problem_base.h>
+#include <granulo/fem/timing.h>
 
 #include <algorithm>
 #include <cmath>
@@ -146,6 +147,7 @@ namespace granulo::fem
   template <int dim>
   void DiscreteProblemBase<dim>::set_initial_guess()
   {
+    const timing::Scope scope("initial guess");
     const auto         gap  = scene.gap();
     const double       a    = gap.start;
     const double       b    = gap.end;
@@ -347,6 +349,7 @@ namespace granulo::fem
   template <int dim>
   void DiscreteProblemBase<dim>::recentre()
   {
+    const timing::Scope scope("recentre");
     if (!use_rigid_lift || rigid_speeds.size() < 2)
       return;
     const VectorType old_lift = lift;
@@ -433,6 +436,7 @@ namespace granulo::fem
     const VectorType &R,
     const VectorType &u) const
   {
+    const timing::Scope scope("norms and reductions");
     // Each residual entry divided by its Jacobian diagonal is the size of
     // the Jacobi correction of that unknown; for omega it is taken relative
     // to the local value, so that creeping tails are converged in relative
@@ -472,6 +476,7 @@ namespace granulo::fem
   template <int dim>
   double DiscreteProblemBase<dim>::merit(const VectorType &R) const
   {
+    const timing::Scope scope("norms and reductions");
     // Globalisation merit: Jacobi-scaled residual with omega measured
     // against the wall speed (absolute), so that the not yet converged
     // tail does not dominate the early iterations.

@@ -147,6 +147,73 @@ namespace granulo::fem::distributed_postprocessing
   }
 
   template <int dim>
+  std::vector<std::optional<PointValues>>
+  point_values(const DistributedProblem<dim> &problem,
+               const std::vector<Point<dim>> &points)
+  {
+    const auto                  &fe   = problem.fe();
+    const auto                   comm = problem.communicator();
+    const MappingQ1<dim>         mapping;
+    const auto                   u = problem.ghosted_solution();
+    const unsigned int           n = points.size();
+    const unsigned int n_processes = Utilities::MPI::n_mpi_processes(comm);
+    const unsigned int me          = Utilities::MPI::this_mpi_process(comm);
+    // the lowest process that holds a point (owned or ghost cell) gives
+    // its values, the others 0: a sum is then the owner's values
+    std::vector<unsigned int> holder(n, n_processes);
+    // the search of the serial point values (VectorTools::point_value),
+    // so that a point on a face is taken from the same cell
+    std::vector<
+      std::pair<typename DoFHandler<dim>::active_cell_iterator, Point<dim>>>
+      cells(n);
+    for (unsigned int k = 0; k < n; ++k)
+      {
+        try
+          {
+            cells[k] = GridTools::find_active_cell_around_point(
+              mapping, problem.dofs(), points[k]);
+          }
+        catch (const std::exception &)
+          {
+            continue; // not in this process's part of the mesh
+          }
+        if (cells[k].first.state() == IteratorState::valid &&
+            !cells[k].first->is_artificial())
+          holder[k] = me;
+      }
+    MPI_Allreduce(MPI_IN_PLACE, holder.data(), static_cast<int>(n),
+                  MPI_UNSIGNED, MPI_MIN, comm);
+    std::vector<double> values(n * n_fields, 0.);
+    std::vector<Vector<double>> v(1, Vector<double>(fe.n_components()));
+    std::vector<std::vector<Tensor<1, dim>>> grad(
+      1, std::vector<Tensor<1, dim>>(fe.n_components()));
+    for (unsigned int k = 0; k < n; ++k)
+      if (holder[k] == me)
+        {
+          const Quadrature<dim> q(
+            GeometryInfo<dim>::project_to_unit_cell(cells[k].second));
+          FEValues<dim> fe_values(mapping, fe, q,
+                                  update_values | update_gradients |
+                                    update_quadrature_points);
+          fe_values.reinit(cells[k].first);
+          fe_values.get_function_values(u, v);
+          fe_values.get_function_gradients(u, grad);
+          pack(problem.physics_of().derive(
+                 points[k], v[0][omega_component] + problem.rigid_velocity(),
+                 grad[0][omega_component],
+                 problem.nonlocal() ? v[0][h_component] : 0.),
+               &values[k * n_fields]);
+        }
+    MPI_Allreduce(MPI_IN_PLACE, values.data(), static_cast<int>(values.size()),
+                  MPI_DOUBLE, MPI_SUM, comm);
+    std::vector<std::optional<PointValues>> result(n);
+    for (unsigned int k = 0; k < n; ++k)
+      if (holder[k] < n_processes)
+        result[k] = unpack(&values[k * n_fields]);
+    return result;
+  }
+
+  template <int dim>
   std::vector<PointValues> profile(const DistributedProblem<dim> &problem)
   {
     const auto &fe       = problem.fe();
@@ -245,6 +312,8 @@ namespace granulo::fem::distributed_postprocessing
   wall_loads(const DistributedProblem<2> &);
   template PointValues point_values(const DistributedProblem<2> &,
                                     const Point<2> &);
+  template std::vector<std::optional<PointValues>>
+  point_values(const DistributedProblem<2> &, const std::vector<Point<2>> &);
   template std::vector<PointValues> profile(const DistributedProblem<2> &);
   template void write_vtu(const DistributedProblem<2> &, const std::string &);
 } // namespace granulo::fem::distributed_postprocessing

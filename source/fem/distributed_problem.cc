@@ -20,6 +20,7 @@
 
 #include <granulo/fem/distributed_problem.h>
 #include <granulo/fem/parallel_parameters.h>
+#include <granulo/fem/timing.h>
 
 #include <algorithm>
 #include <cmath>
@@ -46,6 +47,7 @@ namespace granulo::fem
   template <int dim>
   void DistributedProblem<dim>::setup()
   {
+    const timing::Scope scope("setup/mesh and dofs");
     scene.make_grid(triangulation);
     setup_dofs();
   }
@@ -53,6 +55,7 @@ namespace granulo::fem
   template <int dim>
   void DistributedProblem<dim>::setup_dofs()
   {
+    const timing::Scope scope("setup dofs");
     const unsigned int n_components = nonlocal() ? 2 : 1;
     finite_element = std::make_unique<FESystem<dim>>(
       FE_Q<dim>(params.discretization.degree), n_components);
@@ -136,6 +139,8 @@ namespace granulo::fem
                                                mpi_communicator,
                                                locally_relevant);
     system_matrix.reinit(locally_owned, locally_owned, dsp, mpi_communicator);
+    if (mumps)
+      mumps->reset(); // a new sparsity pattern
     system_rhs.reinit(locally_owned, mpi_communicator);
     ghosted_u.reinit(locally_owned, locally_relevant, mpi_communicator);
     ghosted_frozen.reinit(locally_owned, locally_relevant, mpi_communicator);
@@ -239,6 +244,8 @@ namespace granulo::fem
                                          const VectorType *frozen_stress,
                                          const bool        with_matrix) const
   {
+    const timing::Scope scope(with_matrix ? "assemble jacobian" :
+                                            "assemble residual");
     to_ghosted(u, ghosted_u);
     if (frozen_stress)
       to_ghosted(*frozen_stress, ghosted_frozen);
@@ -290,6 +297,7 @@ namespace granulo::fem
   template <int dim>
   bool DistributedProblem<dim>::all_finite(const VectorType &v) const
   {
+    const timing::Scope scope("norms and reductions");
     int finite = 1;
     for (const double x : v)
       if (!std::isfinite(x))
@@ -311,6 +319,7 @@ namespace granulo::fem
                                                  const VectorType &R,
                                                  VectorType       &delta)
   {
+    const timing::Scope scope("linear solve");
     const auto       &settings = params.parallel;
     DistributedVector rhs(locally_owned, mpi_communicator);
     DistributedVector x(locally_owned, mpi_communicator);
@@ -320,7 +329,18 @@ namespace granulo::fem
     bool solved = true;
     try
       {
-        if (settings.linear_solver == ParallelParameters::LinearSolver::direct)
+        if (settings.linear_solver ==
+              ParallelParameters::LinearSolver::direct &&
+            settings.direct_package == "Amesos_Mumps")
+          {
+            if (!mumps)
+              mumps = std::make_unique<MumpsSolver>(mpi_communicator);
+            solved = mumps->factorise(system_matrix);
+            if (solved)
+              mumps->solve(rhs, x);
+          }
+        else if (settings.linear_solver ==
+                 ParallelParameters::LinearSolver::direct)
           {
             SolverControl control(1, 0);
             TrilinosWrappers::SolverDirect::AdditionalData data(
@@ -386,6 +406,7 @@ namespace granulo::fem
   template <int dim>
   void DistributedProblem<dim>::refine_marked_cells()
   {
+    const timing::Scope scope("refinement/refine and transfer");
     parallel::distributed::SolutionTransfer<dim, DistributedVector> transfer(
       dof_handler);
     // the unknown and its lift apart (adopt_transferred_iterate)

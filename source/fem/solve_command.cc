@@ -7,10 +7,12 @@
 #include <granulo/fem/commands.h>
 #include <granulo/fem/output_files.h>
 #include <granulo/fem/steady_solver.h>
+#include <granulo/fem/timing.h>
 
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <optional>
 #include <filesystem>
 #include <memory>
 #include <fstream>
@@ -40,6 +42,46 @@ namespace granulo::fem
     private:
       std::streambuf *saved = nullptr;
     };
+
+    /// The phases timed so far (timing.h) on every process, for
+    /// summary.json: {phase: {"calls": n, "wall_s": [...], "cpu_s": [...]}}
+    /// with one entry per process, and the age of process 0.
+    nlohmann::json timing_summary(const bool parallel)
+    {
+      std::vector<std::string> names;
+      for (const auto &p : timing::phases())
+        names.push_back(p.first);
+      if (parallel)
+        names = dealii::Utilities::MPI::broadcast(MPI_COMM_WORLD, names, 0);
+      std::vector<double> mine;
+      for (const auto &name : names)
+        {
+          const auto it = timing::phases().find(name);
+          const timing::Phase p =
+            it == timing::phases().end() ? timing::Phase() : it->second;
+          mine.insert(mine.end(),
+                      {p.wall_s, p.cpu_s, static_cast<double>(p.calls)});
+        }
+      const auto all =
+        parallel ? dealii::Utilities::MPI::all_gather(MPI_COMM_WORLD, mine) :
+                   std::vector<std::vector<double>>{mine};
+      nlohmann::json phases;
+      for (std::size_t k = 0; k < names.size(); ++k)
+        {
+          nlohmann::json wall = nlohmann::json::array(),
+                         cpu  = nlohmann::json::array();
+          for (const auto &process : all)
+            {
+              wall.push_back(process[3 * k]);
+              cpu.push_back(process[3 * k + 1]);
+            }
+          phases[names[k]] = {{"calls", all[0][3 * k + 2]},
+                              {"wall_s", wall},
+                              {"cpu_s", cpu}};
+        }
+      return {{"phases", phases},
+              {"process_age_s", timing::process_age_s()}};
+    }
 
     template <int dim>
     int run_solve(const ProblemParameters  &p,
@@ -86,7 +128,10 @@ namespace granulo::fem
         return (std::filesystem::path(staging) / name).string();
       };
 
-      solver.setup();
+      {
+        const timing::Scope scope("setup");
+        solver.setup();
+      }
       std::cout << "granulo solve " << prm_file << ": " << dim << "D "
                 << (p.coordinate_system == CoordinateSystem::axisymmetric ?
                       "axisymmetric" :
@@ -100,15 +145,23 @@ namespace granulo::fem
                   << dealii::Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD)
                   << " MPI processes";
       std::cout << std::endl;
-      const SolveReport report = solver.solve();
+      const SolveReport report = [&]() {
+        const timing::Scope scope("solve");
+        return solver.solve();
+      }();
       if (!report.converged)
         throw core::SolveError(prm_file + ": " + report.failure_reason +
                                "; no output written");
 
       const bool axisymmetric =
         p.coordinate_system == CoordinateSystem::axisymmetric;
-      const auto           loads   = solver.wall_loads();
-      const nlohmann::json summary = output_files::summary(solver, report);
+      std::optional<timing::Scope> post_scope(std::in_place,
+                                              "post-processing and output");
+      const auto loads = [&]() {
+        const timing::Scope scope("post-processing and output/wall loads");
+        return solver.wall_loads();
+      }();
+      nlohmann::json summary = output_files::summary(solver, report);
 
       // Every process takes part in the post-processing (it is collective
       // on a distributed mesh); process 0 writes the files.
@@ -118,6 +171,8 @@ namespace granulo::fem
           prm.print_parameters(out, dealii::ParameterHandler::OutputStyle::PRM);
           core::close_checked(out, file("parameters.prm"));
         }
+      std::optional<timing::Scope> profile_scope(
+        std::in_place, "post-processing and output/profiles");
       const auto top = solver.profile();
       if (root)
         output_files::write_profile_csv(file("profile.csv"), top, axisymmetric);
@@ -132,27 +187,28 @@ namespace granulo::fem
                  {"profile_mid_height.csv",
                   output_files::mid_height_profile_height(p)}})
             {
-              std::vector<PointValues> values;
+              std::vector<dealii::Point<2>> points;
               for (const auto &v : top)
-                {
-                  const double r = std::clamp(v.coordinate, g.inner_radius,
-                                              g.outer_radius);
-                  // a cell read from a mesh file need not hold every
-                  // radius at this height: such points are left out
-                  try
-                    {
-                      values.push_back(
-                        solver.point_values(dealii::Point<2>(r, z)));
-                    }
-                  catch (const dealii::ExceptionBase &)
-                    {}
-                }
+                points.emplace_back(std::clamp(v.coordinate, g.inner_radius,
+                                               g.outer_radius),
+                                    z);
+              // a cell read from a mesh file need not hold every radius at
+              // this height: such points are left out
+              std::vector<PointValues> values;
+              for (const auto &v : solver.point_values(points))
+                if (v)
+                  values.push_back(*v);
               if (root)
                 output_files::write_profile_csv(file(name), values,
                                                 axisymmetric);
             }
+          profile_scope.reset();
+          const timing::Scope scope("post-processing and output/vtu");
           solver.write_vtu(staging);
         }
+      profile_scope.reset();
+      post_scope.reset();
+      summary["timing"] = timing_summary(parallel);
       if (root)
         {
           std::ofstream out(file("summary.json"));

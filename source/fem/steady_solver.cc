@@ -15,6 +15,7 @@
 #include <granulo/fem/scene.h>
 #include <granulo/fem/steady_solver.h>
 #include <granulo/fem/stress_level_shooting.h>
+#include <granulo/fem/timing.h>
 
 #include <algorithm>
 #include <iostream>
@@ -202,9 +203,13 @@ namespace granulo::fem
       {
         bool refined = false;
         if constexpr (dim == 2)
-          refined = distributed_problem ?
-                      mesh_refinement::refine(as_distributed(nl), refinement) :
-                      mesh_refinement::refine(*problem, refinement);
+          {
+            const timing::Scope scope("refinement");
+            refined =
+              distributed_problem ?
+                mesh_refinement::refine(as_distributed(nl), refinement) :
+                mesh_refinement::refine(*problem, refinement);
+          }
         if (!refined)
           break; // the cell budget is reached
         if (nl.verbose())
@@ -390,6 +395,27 @@ namespace granulo::fem
         return distributed_postprocessing::point_values(
           as_distributed(*distributed_problem), p);
     return postprocessing::point_values(*problem, p);
+  }
+
+  template <int dim>
+  std::vector<std::optional<PointValues>>
+  SteadySolver<dim>::point_values(const std::vector<Point<dim>> &points) const
+  {
+    if constexpr (dim == 2)
+      if (distributed_problem)
+        return distributed_postprocessing::point_values(
+          as_distributed(*distributed_problem), points);
+    std::vector<std::optional<PointValues>> values;
+    for (const auto &p : points)
+      try
+        {
+          values.emplace_back(postprocessing::point_values(*problem, p));
+        }
+      catch (const ExceptionBase &)
+        {
+          values.emplace_back(); // outside the mesh
+        }
+    return values;
   }
 
   template <int dim>

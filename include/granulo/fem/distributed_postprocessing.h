@@ -6,6 +6,7 @@
 #include <granulo/fem/physics.h>
 
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -29,6 +30,12 @@ namespace granulo::fem::distributed_postprocessing
   template <int dim>
   PointValues point_values(const DistributedProblem<dim> &problem,
                            const dealii::Point<dim>      &p);
+  /// The same at many points at once (one ghost exchange, one search
+  /// structure, one reduction): empty where a point lies outside the mesh.
+  template <int dim>
+  std::vector<std::optional<PointValues>>
+  point_values(const DistributedProblem<dim>        &problem,
+               const std::vector<dealii::Point<dim>> &points);
 
   /// Along the scene's profile boundary (the top), gathered from all
   /// processes and ordered by r.

@@ -15,6 +15,7 @@
 #include <deal.II/lac/vector.h>
 
 #include <granulo/fem/discrete_problem_base.h>
+#include <granulo/fem/mumps_solver.h>
 
 #include <memory>
 #include <vector>
@@ -149,6 +150,9 @@ namespace granulo::fem
     /// The lift with ghost entries (what Physics::assemble reads).
     DistributedVector                              ghosted_lift;
     unsigned int linear_iterations = 0;
+    /// Direct solver package = mumps: its analysis is kept while the
+    /// sparsity pattern is (until the mesh changes).
+    std::unique_ptr<MumpsSolver> mumps;
   };
 } // namespace granulo::fem
 

@@ -12,6 +12,7 @@
 
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -87,6 +88,10 @@ namespace granulo::fem
 
     /// Derived fields at a point.
     PointValues point_values(const dealii::Point<dim> &p) const;
+    /// At many points (on a distributed mesh much cheaper than one call per
+    /// point): empty where a point lies outside the mesh.
+    std::vector<std::optional<PointValues>>
+    point_values(const std::vector<dealii::Point<dim>> &points) const;
 
     /// 1D: values at degree+1 equally spaced points in every cell, ordered
     /// along the coordinate. 2D: along the top surface.

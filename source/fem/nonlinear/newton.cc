@@ -1,4 +1,5 @@
 #include <granulo/fem/newton.h>
+#include <granulo/fem/timing.h>
 
 #include <algorithm>
 #include <cmath>
@@ -64,6 +65,7 @@ namespace granulo::fem::newton
                                problem.solve_omega_in_line_search() &&
                                largest_log_fluidity_step > 1.;
     VectorType best_trial;
+    const timing::Scope line_search_scope("line search (incl. its assembly, solves)");
     for (unsigned int k = 0; k < 12; ++k, alpha *= 0.5)
       {
         scaled_delta.equ(alpha, delta);
@@ -75,6 +77,7 @@ namespace granulo::fem::newton
           {
             // the omega equation is linear in omega at fixed g: one step
             // with ln g frozen solves it
+            const timing::Scope omega_scope("line search/omega solves (assembly, solve)");
             problem.assemble_jacobian(trial, Frozen::log_fluidity, R_trial,
                                       nullptr, false);
             VectorType d_omega(solution.size());
