@@ -34,6 +34,22 @@ namespace
 #undef GRANULO_ADD_FEM_COMMAND
     return commands;
   }
+
+  /// Open MPI on one node: its shared-memory transport (pml ob1 with the
+  /// vader btl) is what carries the messages, but by default MPI_Init first
+  /// probes the network layers (pml ucx and cm with libfabric's providers),
+  /// which on this 2-core VM took 0.45 s of a 2-process MPI_Init against
+  /// 0.2 s with pml = ob1 (bench/split-bottom/README.md). So when every
+  /// process runs on this node (OMPI_COMM_WORLD_LOCAL_SIZE equals
+  /// OMPI_COMM_WORLD_SIZE), pml = ob1 is chosen unless the user chose a
+  /// pml (mpirun --mca pml ..., or OMPI_MCA_pml).
+  void choose_open_mpi_transport_on_one_node()
+  {
+    const char *size       = std::getenv("OMPI_COMM_WORLD_SIZE");
+    const char *local_size = std::getenv("OMPI_COMM_WORLD_LOCAL_SIZE");
+    if (size && local_size && std::string(size) == local_size)
+      ::setenv("OMPI_MCA_pml", "ob1", 0);
+  }
 } // namespace
 
 int main(int argc, char **argv)
@@ -58,6 +74,7 @@ int main(int argc, char **argv)
   std::unique_ptr<dealii::Utilities::MPI::MPI_InitFinalize> mpi;
   if (under_mpi_launcher)
     {
+      choose_open_mpi_transport_on_one_node();
       const granulo::fem::timing::Scope scope("MPI init");
       mpi = std::make_unique<dealii::Utilities::MPI::MPI_InitFinalize>(mpi_argc,
                                                                        argv, 1);

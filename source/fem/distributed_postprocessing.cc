@@ -8,6 +8,7 @@
 #include <deal.II/fe/mapping_q1.h>
 
 #include <deal.II/grid/grid_tools.h>
+#include <deal.II/grid/grid_tools_cache.h>
 
 #include <deal.II/numerics/data_out.h>
 
@@ -162,12 +163,29 @@ namespace granulo::fem::distributed_postprocessing
     // its values, the others 0: a sum is then the owner's values
     std::vector<unsigned int> holder(n, n_processes);
     // the search of the serial point values (VectorTools::point_value),
-    // so that a point on a face is taken from the same cell
+    // so that a point on a face is taken from the same cell; but first the
+    // quick search of the cache (an R-tree of the cells' bounding boxes),
+    // which tells whether this process holds the point at all: the serial
+    // search looks through every cell before it gives up (ms per point)
+    const GridTools::Cache<dim> cache(problem.dofs().get_triangulation(),
+                                      mapping);
     std::vector<
       std::pair<typename DoFHandler<dim>::active_cell_iterator, Point<dim>>>
       cells(n);
     for (unsigned int k = 0; k < n; ++k)
       {
+        try
+          {
+            const auto found =
+              GridTools::find_active_cell_around_point(cache, points[k]);
+            if (found.first.state() != IteratorState::valid ||
+                found.first->is_artificial())
+              continue;
+          }
+        catch (const std::exception &)
+          {
+            continue;
+          }
         try
           {
             cells[k] = GridTools::find_active_cell_around_point(

@@ -129,7 +129,14 @@ namespace granulo::fem
                     fe.system_to_component_index(i).first == h_component;
             }
       }
-    ghosted_lift.reinit(locally_owned, locally_relevant, mpi_communicator);
+    // one ghosted layout and its import, shared by every ghosted vector
+    ghosted_u.reinit(locally_owned, locally_relevant, mpi_communicator);
+    scratch_owned.reinit(locally_owned, mpi_communicator);
+    ghost_import = std::make_unique<Epetra_Import>(
+      ghosted_u.trilinos_vector().Map(), scratch_owned.trilinos_vector().Map());
+    ghosted_frozen  = DistributedVector(ghosted_u);
+    ghosted_lift    = DistributedVector(ghosted_u);
+    scratch_ghosted = DistributedVector(ghosted_u);
     this->setup_owned_vectors(owned_is_h_dof);
 
     DynamicSparsityPattern dsp(locally_relevant);
@@ -141,9 +148,7 @@ namespace granulo::fem
     system_matrix.reinit(locally_owned, locally_owned, dsp, mpi_communicator);
     if (mumps)
       mumps->reset(); // a new sparsity pattern
-    system_rhs.reinit(locally_owned, mpi_communicator);
-    ghosted_u.reinit(locally_owned, locally_relevant, mpi_communicator);
-    ghosted_frozen.reinit(locally_owned, locally_relevant, mpi_communicator);
+    system_rhs = DistributedVector(scratch_owned);
   }
 
   template <int dim>
@@ -164,16 +169,37 @@ namespace granulo::fem
   void DistributedProblem<dim>::to_ghosted(const VectorType  &local,
                                            DistributedVector &v) const
   {
-    DistributedVector owned(locally_owned, mpi_communicator);
-    to_distributed(local, owned);
-    v = owned;
+    // collective
+    to_distributed(local, scratch_owned);
+    const int ierr = v.trilinos_vector().Import(
+      scratch_owned.trilinos_vector(), *ghost_import, Insert);
+    AssertThrow(ierr == 0, ExcMessage("ghost import failed (Epetra error " +
+                                      std::to_string(ierr) + ")"));
+  }
+
+  template <int dim>
+  void DistributedProblem<dim>::distribute_constraints(
+    const AffineConstraints<double> &c,
+    VectorType                      &u) const
+  {
+    // collective
+    to_ghosted(u, scratch_ghosted);
+    const auto first = locally_owned.n_elements() > 0 ? *locally_owned.begin() : 0;
+    for (const auto &line : c.get_lines())
+      if (locally_owned.is_element(line.index))
+        {
+          double value = line.inhomogeneity;
+          for (const auto &e : line.entries)
+            value += scratch_ghosted(e.first) * e.second;
+          u[line.index - first] = value;
+        }
   }
 
   template <int dim>
   typename DistributedProblem<dim>::DistributedVector
   DistributedProblem<dim>::ghosted_solution() const
   {
-    DistributedVector v(locally_owned, locally_relevant, mpi_communicator);
+    DistributedVector v(ghosted_u);
     to_ghosted(this->relative_solution(), v);
     return v;
   }
@@ -182,7 +208,7 @@ namespace granulo::fem
   typename DistributedProblem<dim>::DistributedVector
   DistributedProblem<dim>::ghosted_iterate() const
   {
-    DistributedVector v(locally_owned, locally_relevant, mpi_communicator);
+    DistributedVector v(ghosted_u);
     to_ghosted(current, v);
     return v;
   }
@@ -199,11 +225,7 @@ namespace granulo::fem
   template <int dim>
   void DistributedProblem<dim>::distribute_hanging_nodes(VectorType &u) const
   {
-    // collective
-    DistributedVector v(locally_owned, mpi_communicator);
-    to_distributed(u, v);
-    hanging_node_constraints.distribute(v);
-    to_local(v, u);
+    distribute_constraints(hanging_node_constraints, u);
   }
 
   template <int dim>
@@ -211,9 +233,7 @@ namespace granulo::fem
   DistributedProblem<dim>::relevant_values(const VectorType &owned) const
   {
     // collective: the ghosts come from their owners
-    auto v = std::make_shared<DistributedVector>(locally_owned,
-                                                 locally_relevant,
-                                                 mpi_communicator);
+    auto v = std::make_shared<DistributedVector>(ghosted_u);
     to_ghosted(owned, *v);
     return [v](const types::global_dof_index i) { return (*v)(i); };
   }
@@ -254,6 +274,7 @@ namespace granulo::fem
                      with_matrix ? &system_matrix : nullptr, system_rhs,
                      frozen_stress ? &ghosted_frozen : nullptr,
                      ghosted_rigid_lift());
+    const timing::Scope compress_scope("assembly: compress (add over processes)");
     if (with_matrix)
       system_matrix.compress(VectorOperation::add);
     system_rhs.compress(VectorOperation::add);
@@ -321,8 +342,8 @@ namespace granulo::fem
   {
     const timing::Scope scope("linear solve");
     const auto       &settings = params.parallel;
-    DistributedVector rhs(locally_owned, mpi_communicator);
-    DistributedVector x(locally_owned, mpi_communicator);
+    DistributedVector rhs(scratch_owned);
+    DistributedVector x(scratch_owned);
     to_distributed(R, rhs);
     // Every process takes part in the solve and gets the same outcome
     // (a singular factorisation or a failed Krylov solve is collective).
@@ -398,8 +419,8 @@ namespace granulo::fem
     if (Utilities::MPI::min(solved ? 1 : 0, mpi_communicator) == 0)
       return false;
     ++n_linear_solves;
-    constraints(frozen).distribute(x);
     to_local(x, delta);
+    distribute_constraints(constraints(frozen), delta);
     return all_finite(delta);
   }
 

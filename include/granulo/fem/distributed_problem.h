@@ -17,6 +17,8 @@
 #include <granulo/fem/discrete_problem_base.h>
 #include <granulo/fem/mumps_solver.h>
 
+#include <Epetra_Import.h>
+
 #include <memory>
 #include <vector>
 
@@ -134,7 +136,14 @@ namespace granulo::fem
     /// Local view <-> Trilinos vector (owned entries), and with ghosts.
     void to_distributed(const VectorType &local, DistributedVector &v) const;
     void to_local(const DistributedVector &v, VectorType &local) const;
+    /// @p v must share the map of ghosted_u (be a copy of it): the import
+    /// is the one made in setup_dofs (making one costs collective set-up).
     void to_ghosted(const VectorType &local, DistributedVector &v) const;
+    /// AffineConstraints::distribute on this process's entries of @p u
+    /// (same arithmetic), with the ghost values of the masters from the
+    /// kept import instead of an import set up at each call.
+    void distribute_constraints(const dealii::AffineConstraints<double> &c,
+                                VectorType &u) const;
     /// Residual (and Jacobian) into system_rhs (and system_matrix).
     void assemble(const VectorType &u, Frozen frozen,
                   const VectorType *frozen_stress, bool with_matrix) const;
@@ -149,6 +158,10 @@ namespace granulo::fem
     mutable DistributedVector                      ghosted_u, ghosted_frozen;
     /// The lift with ghost entries (what Physics::assemble reads).
     DistributedVector                              ghosted_lift;
+    /// owned entries -> owned and ghost entries (the maps of system_rhs and
+    /// ghosted_u; every ghosted vector here is a copy of ghosted_u)
+    std::unique_ptr<Epetra_Import> ghost_import;
+    mutable DistributedVector      scratch_owned, scratch_ghosted;
     unsigned int linear_iterations = 0;
     /// Direct solver package = mumps: its analysis is kept while the
     /// sparsity pattern is (until the mesh changes).
