@@ -7,8 +7,6 @@
 #include <Epetra_CrsMatrix.h>
 #include <dmumps_c.h>
 
-#include <cstdlib>
-#include <iostream>
 #include <string>
 
 namespace granulo::fem
@@ -69,15 +67,14 @@ namespace granulo::fem
     icntl(id, 4)  = 0;
     icntl(id, 5)  = 0;  // assembled matrix
     icntl(id, 6)  = 7;  // column permutation: automatic
-    icntl(id, 7)  = 7;  // ordering: automatic
+    // ordering: automatic, which picks PORD here (Debian's MUMPS has no
+    // METIS or SCOTCH ordering); AMD (0) analyses 5x faster but its factors
+    // take 1.35x the flops at 37,128 unknowns (split-bottom example)
+    icntl(id, 7)  = 7;
     icntl(id, 8)  = 7;  // scaling: automatic
     icntl(id, 10) = 0;  // no iterative refinement
     icntl(id, 14) = 20; // workspace: +20 % of the estimate
     icntl(id, 18) = 3;  // distributed input: each process its own rows
-    if (const char *o = std::getenv("GRANULO_MUMPS_ORDERING"))
-      icntl(id, 7) = std::atoi(o);
-    if (const char *o = std::getenv("GRANULO_MUMPS_PAR_ANALYSIS"))
-      icntl(id, 28) = std::atoi(o);
 
     const Epetra_CrsMatrix &M = A.trilinos_matrix();
     rows.clear();
@@ -150,12 +147,6 @@ namespace granulo::fem
           break;
         icntl(id, 14) *= 2;
       }
-    if (std::getenv("GRANULO_MUMPS_DEBUG"))
-      std::cerr << "mumps rank " << Utilities::MPI::this_mpi_process(communicator)
-                << " n " << id.n << " ordering " << infog(id, 7)
-                << " flops total " << id.rinfog[2] << " local " << id.rinfo[2]
-                << " entries in factors " << infog(id, 29) << " par analysis " << infog(id, 32)
-                << std::endl;
     // numerically singular (-10) or any other failure: no factorisation
     return infog(id, 1) >= 0;
   }
