@@ -352,7 +352,7 @@ namespace granulo::fem
       {
         if (settings.linear_solver ==
               ParallelParameters::LinearSolver::direct &&
-            settings.direct_package == "Amesos_Mumps")
+            settings.direct_package == "mumps")
           {
             if (!mumps)
               mumps = std::make_unique<MumpsSolver>(mpi_communicator);

@@ -26,11 +26,15 @@ namespace granulo::fem
       "Amesos (Direct solver package); gmres: restarted GMRES with the "
       "Preconditioner, to Linear tolerance (an inexact Newton step). See "
       "the README for their comparison.");
-    prm.declare_entry("Direct solver package", "mumps",
-                      Patterns::Selection("mumps|klu"),
-                      "Linear solver = direct: Amesos_Mumps (parallel "
-                      "multifrontal LU) or Amesos_Klu (serial LU of the "
-                      "gathered matrix).");
+    prm.declare_entry(
+      "Direct solver package", "mumps",
+      Patterns::Selection("mumps|amesos mumps|klu"),
+      "Linear solver = direct: mumps (MUMPS, parallel multifrontal LU, "
+      "called directly: its analysis is done once per mesh), amesos mumps "
+      "(the same through Trilinos's Amesos_Mumps, which analyses the matrix "
+      "again and copies it at every factorisation, and below 10,000 "
+      "unknowns factorises on one process: for comparisons) or klu "
+      "(Amesos_Klu, serial LU of the gathered matrix).");
     prm.declare_entry("Preconditioner", "amg", Patterns::Selection("amg|ilu"),
                       "Linear solver = gmres: amg (Trilinos ML, one V-cycle, "
                       "non-elliptic settings, a constant mode per "
@@ -54,8 +58,10 @@ namespace granulo::fem
     always_distributed = prm.get("Distributed mesh") == "always";
     linear_solver = prm.get("Linear solver") == "gmres" ? LinearSolver::gmres :
                                                           LinearSolver::direct;
-    direct_package =
-      prm.get("Direct solver package") == "klu" ? "Amesos_Klu" : "Amesos_Mumps";
+    const std::string package = prm.get("Direct solver package");
+    direct_package            = package == "klu"          ? "Amesos_Klu" :
+                                package == "amesos mumps" ? "Amesos_Mumps" :
+                                                            "mumps";
     preconditioner = prm.get("Preconditioner") == "ilu" ? Preconditioner::ilu :
                                                           Preconditioner::amg;
     linear_tolerance      = prm.get_double("Linear tolerance");

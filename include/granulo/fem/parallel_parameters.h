@@ -24,8 +24,9 @@ namespace granulo::fem
       gmres
     };
     LinearSolver linear_solver = LinearSolver::direct;
-    /// Amesos package of the direct solver ("Amesos_Mumps", "Amesos_Klu").
-    std::string  direct_package = "Amesos_Mumps";
+    /// "mumps" (MumpsSolver) or an Amesos solver: "Amesos_Mumps",
+    /// "Amesos_Klu"
+    std::string  direct_package = "mumps";
     enum class Preconditioner
     {
       amg,
