@@ -20,6 +20,7 @@
 
 #include <granulo/fem/distributed_problem.h>
 #include <granulo/fem/parallel_parameters.h>
+#include <granulo/fem/timing.h>
 
 #include <algorithm>
 #include <cmath>
@@ -46,6 +47,7 @@ namespace granulo::fem
   template <int dim>
   void DistributedProblem<dim>::setup()
   {
+    const timing::Scope scope("setup/mesh and dofs");
     scene.make_grid(triangulation);
     setup_dofs();
   }
@@ -53,6 +55,7 @@ namespace granulo::fem
   template <int dim>
   void DistributedProblem<dim>::setup_dofs()
   {
+    const timing::Scope scope("setup dofs");
     const unsigned int n_components = nonlocal() ? 2 : 1;
     finite_element = std::make_unique<FESystem<dim>>(
       FE_Q<dim>(params.discretization.degree), n_components);
@@ -126,7 +129,14 @@ namespace granulo::fem
                     fe.system_to_component_index(i).first == h_component;
             }
       }
-    ghosted_lift.reinit(locally_owned, locally_relevant, mpi_communicator);
+    // one ghosted layout and its import, shared by every ghosted vector
+    ghosted_u.reinit(locally_owned, locally_relevant, mpi_communicator);
+    scratch_owned.reinit(locally_owned, mpi_communicator);
+    ghost_import = std::make_unique<Epetra_Import>(
+      ghosted_u.trilinos_vector().Map(), scratch_owned.trilinos_vector().Map());
+    ghosted_frozen  = DistributedVector(ghosted_u);
+    ghosted_lift    = DistributedVector(ghosted_u);
+    scratch_ghosted = DistributedVector(ghosted_u);
     this->setup_owned_vectors(owned_is_h_dof);
 
     DynamicSparsityPattern dsp(locally_relevant);
@@ -136,9 +146,9 @@ namespace granulo::fem
                                                mpi_communicator,
                                                locally_relevant);
     system_matrix.reinit(locally_owned, locally_owned, dsp, mpi_communicator);
-    system_rhs.reinit(locally_owned, mpi_communicator);
-    ghosted_u.reinit(locally_owned, locally_relevant, mpi_communicator);
-    ghosted_frozen.reinit(locally_owned, locally_relevant, mpi_communicator);
+    if (mumps)
+      mumps->reset(); // a new sparsity pattern
+    system_rhs = DistributedVector(scratch_owned);
   }
 
   template <int dim>
@@ -159,16 +169,37 @@ namespace granulo::fem
   void DistributedProblem<dim>::to_ghosted(const VectorType  &local,
                                            DistributedVector &v) const
   {
-    DistributedVector owned(locally_owned, mpi_communicator);
-    to_distributed(local, owned);
-    v = owned;
+    // collective
+    to_distributed(local, scratch_owned);
+    const int ierr = v.trilinos_vector().Import(
+      scratch_owned.trilinos_vector(), *ghost_import, Insert);
+    AssertThrow(ierr == 0, ExcMessage("ghost import failed (Epetra error " +
+                                      std::to_string(ierr) + ")"));
+  }
+
+  template <int dim>
+  void DistributedProblem<dim>::distribute_constraints(
+    const AffineConstraints<double> &c,
+    VectorType                      &u) const
+  {
+    // collective
+    to_ghosted(u, scratch_ghosted);
+    const auto first = locally_owned.n_elements() > 0 ? *locally_owned.begin() : 0;
+    for (const auto &line : c.get_lines())
+      if (locally_owned.is_element(line.index))
+        {
+          double value = line.inhomogeneity;
+          for (const auto &e : line.entries)
+            value += scratch_ghosted(e.first) * e.second;
+          u[line.index - first] = value;
+        }
   }
 
   template <int dim>
   typename DistributedProblem<dim>::DistributedVector
   DistributedProblem<dim>::ghosted_solution() const
   {
-    DistributedVector v(locally_owned, locally_relevant, mpi_communicator);
+    DistributedVector v(ghosted_u);
     to_ghosted(this->relative_solution(), v);
     return v;
   }
@@ -177,7 +208,7 @@ namespace granulo::fem
   typename DistributedProblem<dim>::DistributedVector
   DistributedProblem<dim>::ghosted_iterate() const
   {
-    DistributedVector v(locally_owned, locally_relevant, mpi_communicator);
+    DistributedVector v(ghosted_u);
     to_ghosted(current, v);
     return v;
   }
@@ -194,11 +225,7 @@ namespace granulo::fem
   template <int dim>
   void DistributedProblem<dim>::distribute_hanging_nodes(VectorType &u) const
   {
-    // collective
-    DistributedVector v(locally_owned, mpi_communicator);
-    to_distributed(u, v);
-    hanging_node_constraints.distribute(v);
-    to_local(v, u);
+    distribute_constraints(hanging_node_constraints, u);
   }
 
   template <int dim>
@@ -206,9 +233,7 @@ namespace granulo::fem
   DistributedProblem<dim>::relevant_values(const VectorType &owned) const
   {
     // collective: the ghosts come from their owners
-    auto v = std::make_shared<DistributedVector>(locally_owned,
-                                                 locally_relevant,
-                                                 mpi_communicator);
+    auto v = std::make_shared<DistributedVector>(ghosted_u);
     to_ghosted(owned, *v);
     return [v](const types::global_dof_index i) { return (*v)(i); };
   }
@@ -239,6 +264,8 @@ namespace granulo::fem
                                          const VectorType *frozen_stress,
                                          const bool        with_matrix) const
   {
+    const timing::Scope scope(with_matrix ? "assemble jacobian" :
+                                            "assemble residual");
     to_ghosted(u, ghosted_u);
     if (frozen_stress)
       to_ghosted(*frozen_stress, ghosted_frozen);
@@ -247,6 +274,7 @@ namespace granulo::fem
                      with_matrix ? &system_matrix : nullptr, system_rhs,
                      frozen_stress ? &ghosted_frozen : nullptr,
                      ghosted_rigid_lift());
+    const timing::Scope compress_scope("assembly: compress (add over processes)");
     if (with_matrix)
       system_matrix.compress(VectorOperation::add);
     system_rhs.compress(VectorOperation::add);
@@ -290,6 +318,7 @@ namespace granulo::fem
   template <int dim>
   bool DistributedProblem<dim>::all_finite(const VectorType &v) const
   {
+    const timing::Scope scope("norms and reductions");
     int finite = 1;
     for (const double x : v)
       if (!std::isfinite(x))
@@ -311,16 +340,28 @@ namespace granulo::fem
                                                  const VectorType &R,
                                                  VectorType       &delta)
   {
+    const timing::Scope scope("linear solve");
     const auto       &settings = params.parallel;
-    DistributedVector rhs(locally_owned, mpi_communicator);
-    DistributedVector x(locally_owned, mpi_communicator);
+    DistributedVector rhs(scratch_owned);
+    DistributedVector x(scratch_owned);
     to_distributed(R, rhs);
     // Every process takes part in the solve and gets the same outcome
     // (a singular factorisation or a failed Krylov solve is collective).
     bool solved = true;
     try
       {
-        if (settings.linear_solver == ParallelParameters::LinearSolver::direct)
+        if (settings.linear_solver ==
+              ParallelParameters::LinearSolver::direct &&
+            settings.direct_package == "mumps")
+          {
+            if (!mumps)
+              mumps = std::make_unique<MumpsSolver>(mpi_communicator);
+            solved = mumps->factorise(system_matrix);
+            if (solved)
+              mumps->solve(rhs, x);
+          }
+        else if (settings.linear_solver ==
+                 ParallelParameters::LinearSolver::direct)
           {
             SolverControl control(1, 0);
             TrilinosWrappers::SolverDirect::AdditionalData data(
@@ -378,14 +419,15 @@ namespace granulo::fem
     if (Utilities::MPI::min(solved ? 1 : 0, mpi_communicator) == 0)
       return false;
     ++n_linear_solves;
-    constraints(frozen).distribute(x);
     to_local(x, delta);
+    distribute_constraints(constraints(frozen), delta);
     return all_finite(delta);
   }
 
   template <int dim>
   void DistributedProblem<dim>::refine_marked_cells()
   {
+    const timing::Scope scope("refinement/refine and transfer");
     parallel::distributed::SolutionTransfer<dim, DistributedVector> transfer(
       dof_handler);
     // the unknown and its lift apart (adopt_transferred_iterate)
