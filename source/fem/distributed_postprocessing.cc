@@ -16,10 +16,12 @@
 #include <granulo/fem/derived_fields.h>
 #include <granulo/fem/distributed_postprocessing.h>
 #include <granulo/fem/distributed_problem.h>
+#include <granulo/fem/timing.h>
 
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <optional>
 
 namespace granulo::fem::distributed_postprocessing
 {
@@ -167,8 +169,10 @@ namespace granulo::fem::distributed_postprocessing
     // quick search of the cache (an R-tree of the cells' bounding boxes),
     // which tells whether this process holds the point at all: the serial
     // search looks through every cell before it gives up (ms per point)
+    std::optional<timing::Scope> s1(std::in_place, "point values/cache");
     const GridTools::Cache<dim> cache(problem.dofs().get_triangulation(),
                                       mapping);
+    s1.emplace("point values/search");
     std::vector<
       std::pair<typename DoFHandler<dim>::active_cell_iterator, Point<dim>>>
       cells(n);
@@ -199,6 +203,7 @@ namespace granulo::fem::distributed_postprocessing
             !cells[k].first->is_artificial())
           holder[k] = me;
       }
+    s1.emplace("point values/evaluate");
     MPI_Allreduce(MPI_IN_PLACE, holder.data(), static_cast<int>(n),
                   MPI_UNSIGNED, MPI_MIN, comm);
     std::vector<double> values(n * n_fields, 0.);
@@ -234,6 +239,7 @@ namespace granulo::fem::distributed_postprocessing
   template <int dim>
   std::vector<PointValues> profile(const DistributedProblem<dim> &problem)
   {
+    const timing::Scope scope("profile");
     const auto &fe       = problem.fe();
     const auto  u        = problem.ghosted_solution();
     const bool  nonlocal = problem.nonlocal();
