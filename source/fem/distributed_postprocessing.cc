@@ -7,8 +7,9 @@
 #include <deal.II/fe/fe_values.h>
 #include <deal.II/fe/mapping_q1.h>
 
+#include <deal.II/base/bounding_box.h>
+
 #include <deal.II/grid/grid_tools.h>
-#include <deal.II/grid/grid_tools_cache.h>
 
 #include <deal.II/numerics/data_out.h>
 
@@ -165,31 +166,25 @@ namespace granulo::fem::distributed_postprocessing
     // its values, the others 0: a sum is then the owner's values
     std::vector<unsigned int> holder(n, n_processes);
     // the search of the serial point values (VectorTools::point_value),
-    // so that a point on a face is taken from the same cell; but first the
-    // quick search of the cache (an R-tree of the cells' bounding boxes),
-    // which tells whether this process holds the point at all: the serial
-    // search looks through every cell before it gives up (ms per point)
-    std::optional<timing::Scope> s1(std::in_place, "point values/cache");
-    const GridTools::Cache<dim> cache(problem.dofs().get_triangulation(),
-                                      mapping);
-    s1.emplace("point values/search");
+    // so that a point on a face is taken from the same cell; but only for
+    // a point in the bounding box of one of this process's cells (owned or
+    // ghost): deal.II's searches (also GridTools::Cache's) look through
+    // every cell before they give up on a point that another process
+    // holds (ms per point)
+    std::optional<timing::Scope> s1(std::in_place, "point values/search");
+    std::vector<BoundingBox<dim>> boxes;
+    for (const auto &cell : problem.dofs().active_cell_iterators())
+      if (!cell->is_artificial())
+        boxes.push_back(cell->bounding_box());
     std::vector<
       std::pair<typename DoFHandler<dim>::active_cell_iterator, Point<dim>>>
       cells(n);
     for (unsigned int k = 0; k < n; ++k)
       {
-        try
-          {
-            const auto found =
-              GridTools::find_active_cell_around_point(cache, points[k]);
-            if (found.first.state() != IteratorState::valid ||
-                found.first->is_artificial())
-              continue;
-          }
-        catch (const std::exception &)
-          {
-            continue;
-          }
+        if (std::none_of(boxes.begin(), boxes.end(), [&](const auto &box) {
+              return box.point_inside(points[k], 1e-10);
+            }))
+          continue;
         try
           {
             cells[k] = GridTools::find_active_cell_around_point(

@@ -180,26 +180,30 @@ namespace granulo::fem
         {
           // radial profiles one grain above the bottom and at mid-height, at
           // the radii of the top profile
+          // (both in one batch: on a distributed mesh each batch sets up
+          // its own search structures)
           const auto &g = p.geometry;
-          for (const auto &[name, z] :
-               std::vector<std::pair<std::string, double>>{
-                 {"profile_bottom.csv", output_files::bottom_profile_height(p)},
-                 {"profile_mid_height.csv",
-                  output_files::mid_height_profile_height(p)}})
+          const std::vector<std::pair<std::string, double>> heights = {
+            {"profile_bottom.csv", output_files::bottom_profile_height(p)},
+            {"profile_mid_height.csv",
+             output_files::mid_height_profile_height(p)}};
+          std::vector<dealii::Point<2>> points;
+          for (const auto &h : heights)
+            for (const auto &v : top)
+              points.emplace_back(std::clamp(v.coordinate, g.inner_radius,
+                                             g.outer_radius),
+                                  h.second);
+          const auto all = solver.point_values(points);
+          for (std::size_t k = 0; k < heights.size(); ++k)
             {
-              std::vector<dealii::Point<2>> points;
-              for (const auto &v : top)
-                points.emplace_back(std::clamp(v.coordinate, g.inner_radius,
-                                               g.outer_radius),
-                                    z);
               // a cell read from a mesh file need not hold every radius at
               // this height: such points are left out
               std::vector<PointValues> values;
-              for (const auto &v : solver.point_values(points))
-                if (v)
-                  values.push_back(*v);
+              for (std::size_t i = 0; i < top.size(); ++i)
+                if (all[k * top.size() + i])
+                  values.push_back(*all[k * top.size() + i]);
               if (root)
-                output_files::write_profile_csv(file(name), values,
+                output_files::write_profile_csv(file(heights[k].first), values,
                                                 axisymmetric);
             }
           profile_scope.reset();
