@@ -342,8 +342,11 @@ namespace granulo::fem
   {
     const timing::Scope scope("linear solve");
     const auto       &settings = params.parallel;
+    // copies of scratch_owned share its map; x starts from 0 (GMRES's
+    // initial guess)
     DistributedVector rhs(scratch_owned);
     DistributedVector x(scratch_owned);
+    x = 0.;
     to_distributed(R, rhs);
     // Every process takes part in the solve and gets the same outcome
     // (a singular factorisation or a failed Krylov solve is collective).
