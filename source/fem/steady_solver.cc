@@ -183,8 +183,7 @@ namespace granulo::fem
     // needs. If Newton fails from it, the configured strategy is run from
     // the initial guess on that mesh.
     //
-    // Every mesh but the last is solved to the Intermediate tolerance only
-    // (the strategies read params.solver, which is restored at the end).
+    // Every mesh but the last is solved to the Intermediate tolerance only.
     Timer               timer;
     const auto         &refinement = params.mesh_refinement;
     const auto         &sp         = params.solver;
@@ -193,9 +192,9 @@ namespace granulo::fem
       refinement.intermediate_tolerance > 0 ?
         std::max(refinement.intermediate_tolerance, final_tolerance) :
         final_tolerance;
-    params.solver.tolerance =
+    double tolerance =
       refinement.cycles > 0 ? intermediate_tolerance : final_tolerance;
-    SolveReport         total      = solve_on_current_mesh();
+    SolveReport         total      = solve_on_current_mesh(tolerance);
     NonlinearProblem   &nl         = nonlinear_problem();
     const auto          record     = [&](const SolveReport &r, const bool carried) {
       MeshCycle c;
@@ -203,7 +202,7 @@ namespace granulo::fem
       c.n_dofs             = n_dofs();
       c.iterations         = r.iterations;
       c.from_previous_mesh = carried;
-      c.tolerance          = sp.tolerance;
+      c.tolerance          = tolerance;
       c.wall_time_s        = r.wall_time_s;
       total.mesh_cycles.push_back(c);
     };
@@ -225,9 +224,9 @@ namespace granulo::fem
           {
             // the cell budget is reached: this mesh is the last, and its
             // solution goes on to the final tolerance
-            if (sp.tolerance > final_tolerance)
+            if (tolerance > final_tolerance)
               {
-                params.solver.tolerance = final_tolerance;
+                tolerance = final_tolerance;
                 Timer       last_timer;
                 reset_linear_solves();
                 SolveReport r = newton::iterate(nl, final_tolerance,
@@ -243,15 +242,14 @@ namespace granulo::fem
               }
             break;
           }
-        params.solver.tolerance = cycle + 1 == refinement.cycles ?
-                                    final_tolerance :
-                                    intermediate_tolerance;
+        tolerance = cycle + 1 == refinement.cycles ? final_tolerance :
+                                                     intermediate_tolerance;
         if (nl.verbose())
           std::cout << "  refinement cycle " << cycle + 1 << ": " << n_cells()
                     << " cells, " << n_dofs() << " unknowns" << std::endl;
         Timer cycle_timer;
         reset_linear_solves();
-        SolveReport r = newton::iterate(nl, sp.tolerance,
+        SolveReport r = newton::iterate(nl, tolerance,
                                         sp.max_iterations, true);
         r.wall_time_s   = cycle_timer.wall_time();
         bool carried    = true;
@@ -265,7 +263,7 @@ namespace granulo::fem
                         << std::endl;
             append_stage(total, r);
             nl.set_initial_guess();
-            r       = solve_on_current_mesh();
+            r       = solve_on_current_mesh(tolerance);
             carried = false;
             linear_solves += r.linear_solves;
           }
@@ -282,20 +280,21 @@ namespace granulo::fem
           "mesh: the imposed wall speed needs mu >= mu_2 (reduce the speed or "
           "raise mu_2)";
       }
-    params.solver.tolerance = final_tolerance;
     total.linear_solves = linear_solves;
     total.wall_time_s   = timer.wall_time();
     return total;
   }
 
   template <int dim>
-  SolveReport SteadySolver<dim>::solve_on_current_mesh()
+  SolveReport SteadySolver<dim>::solve_on_current_mesh(const double tolerance)
   {
     Timer timer;
     reset_linear_solves();
     NonlinearProblem    &nl       = nonlinear_problem();
     auto                &solution = nl.solution();
-    const auto          &sp       = params.solver;
+    NonlinearSolverParameters sp  = params.solver;
+    if (tolerance >= 0)
+      sp.tolerance = tolerance;
     SolveReport          report;
     const Vector<double> plain_guess = solution;
     unsigned int         evaluations = 0;

@@ -116,8 +116,9 @@ namespace granulo::fem
     const ProblemParameters &parameters() const { return params; }
 
   private:
-    /// The configured strategy from the initial guess on the current mesh.
-    SolveReport solve_on_current_mesh();
+    /// The configured strategy from the initial guess on the current mesh,
+    /// to @p tolerance (the solver's Tolerance if negative).
+    SolveReport solve_on_current_mesh(double tolerance = -1.);
     /// Adaptive refinement (2D): solve, refine, carry over, Newton again.
     SolveReport solve_adaptively();
 
