@@ -30,6 +30,23 @@ namespace granulo::fem
       id.job = job;
       dmumps_c(&id);
     }
+
+    /// f(local row, local column index, value) for every stored entry of
+    /// the process's own rows, in storage order (the order MUMPS is given
+    /// the indices in at the analysis and the values at each factorisation)
+    template <typename F>
+    void for_each_own_entry(const Epetra_CrsMatrix &M, const F &f)
+    {
+      for (int i = 0; i < M.NumMyRows(); ++i)
+        {
+          int     n       = 0;
+          int    *indices = nullptr;
+          double *v       = nullptr;
+          M.ExtractMyRowView(i, n, v, indices);
+          for (int k = 0; k < n; ++k)
+            f(i, indices[k], v[k]);
+        }
+    }
   } // namespace
 
   MumpsSolver::MumpsSolver(const MPI_Comm communicator)
@@ -79,19 +96,10 @@ namespace granulo::fem
     const Epetra_CrsMatrix &M = A.trilinos_matrix();
     rows.clear();
     columns.clear();
-    for (int i = 0; i < M.NumMyRows(); ++i)
-      {
-        int     n       = 0;
-        int    *indices = nullptr;
-        double *v       = nullptr;
-        M.ExtractMyRowView(i, n, v, indices);
-        const auto row = M.RowMap().GID64(i);
-        for (int k = 0; k < n; ++k)
-          {
-            rows.push_back(static_cast<int>(row + 1));
-            columns.push_back(static_cast<int>(M.ColMap().GID64(indices[k]) + 1));
-          }
-      }
+    for_each_own_entry(M, [&](const int i, const int j, double) {
+      rows.push_back(static_cast<int>(M.RowMap().GID64(i) + 1));
+      columns.push_back(static_cast<int>(M.ColMap().GID64(j) + 1));
+    });
     values.resize(rows.size());
     id.n       = static_cast<MUMPS_INT>(M.NumGlobalRows64());
     id.nnz_loc = static_cast<int64_t>(rows.size());
@@ -126,15 +134,11 @@ namespace granulo::fem
     const timing::Scope     scope("linear solve/factorisation");
     const Epetra_CrsMatrix &M     = A.trilinos_matrix();
     std::size_t             count = 0;
-    for (int i = 0; i < M.NumMyRows(); ++i)
-      {
-        int     n       = 0;
-        int    *indices = nullptr;
-        double *v       = nullptr;
-        M.ExtractMyRowView(i, n, v, indices);
-        for (int k = 0; k < n; ++k)
-          values[count++] = v[k];
-      }
+    for_each_own_entry(M, [&](int, int, const double v) {
+      if (count < values.size())
+        values[count] = v;
+      ++count;
+    });
     AssertThrow(count == values.size(),
                 ExcMessage("MumpsSolver: the sparsity pattern changed"));
     auto &id  = mumps->id;
