@@ -99,56 +99,6 @@ namespace granulo::fem::distributed_postprocessing
     return loads;
   }
 
-  template <int dim>
-  PointValues point_values(const DistributedProblem<dim> &problem,
-                           const Point<dim>              &p)
-  {
-    const auto          &fe   = problem.fe();
-    const auto           comm = problem.communicator();
-    const MappingQ1<dim> mapping;
-    const auto           u = problem.ghosted_solution();
-    double               values[n_fields];
-    bool                 found = false;
-    try
-      {
-        const auto cell_point =
-          GridTools::find_active_cell_around_point(mapping, problem.dofs(), p);
-        // an invalid iterator if the point is not in this process's cells;
-        // a ghost cell has the values of its dofs too
-        if (cell_point.first.state() == IteratorState::valid &&
-            !cell_point.first->is_artificial())
-          {
-            const Quadrature<dim> q(
-              GeometryInfo<dim>::project_to_unit_cell(cell_point.second));
-            FEValues<dim> fe_values(mapping, fe, q,
-                                    update_values | update_gradients |
-                                      update_quadrature_points);
-            fe_values.reinit(cell_point.first);
-            std::vector<Vector<double>> v(1, Vector<double>(fe.n_components()));
-            std::vector<std::vector<Tensor<1, dim>>> grad(
-              1, std::vector<Tensor<1, dim>>(fe.n_components()));
-            fe_values.get_function_values(u, v);
-            fe_values.get_function_gradients(u, grad);
-            pack(problem.physics_of().derive(
-                   p, v[0][omega_component] + problem.rigid_velocity(),
-                   grad[0][omega_component],
-                   problem.nonlocal() ? v[0][h_component] : 0.),
-                 values);
-            found = true;
-          }
-      }
-    catch (const std::exception &)
-      {
-        // not in this process's part of the mesh
-      }
-    const unsigned int n_processes = Utilities::MPI::n_mpi_processes(comm);
-    const unsigned int owner       = Utilities::MPI::min(
-      found ? Utilities::MPI::this_mpi_process(comm) : n_processes, comm);
-    AssertThrow(owner < n_processes,
-                ExcMessage("a point of a profile lies outside the mesh"));
-    MPI_Bcast(values, n_fields, MPI_DOUBLE, owner, comm);
-    return unpack(values);
-  }
 
   template <int dim>
   std::vector<std::optional<PointValues>>
@@ -229,6 +179,16 @@ namespace granulo::fem::distributed_postprocessing
       if (holder[k] < n_processes)
         result[k] = unpack(&values[k * n_fields]);
     return result;
+  }
+
+  template <int dim>
+  PointValues point_values(const DistributedProblem<dim> &problem,
+                           const Point<dim>              &p)
+  {
+    const auto values = point_values(problem, std::vector<Point<dim>>{p});
+    AssertThrow(values[0].has_value(),
+                ExcMessage("a point of a profile lies outside the mesh"));
+    return *values[0];
   }
 
   template <int dim>
