@@ -14,6 +14,7 @@ add_library(granulo_fem STATIC
   parallel_parameters.cc
   distributed_problem.cc
   mumps_solver.cc
+  umfpack_solver.cc
   distributed_postprocessing.cc
   nonlinear/solve_report.cc
   nonlinear/newton.cc
@@ -37,5 +38,9 @@ granulo_setup_target(granulo_fem)
 find_library(GRANULO_DMUMPS_LIBRARY dmumps REQUIRED)
 find_path(GRANULO_DMUMPS_INCLUDE dmumps_c.h REQUIRED)
 target_include_directories(granulo_fem SYSTEM PRIVATE ${GRANULO_DMUMPS_INCLUDE})
+# UMFPACK directly (umfpack_solver.cc): SuiteSparse's, which deal.II is built on
+find_library(GRANULO_UMFPACK_LIBRARY umfpack REQUIRED)
+find_path(GRANULO_UMFPACK_INCLUDE umfpack.h PATH_SUFFIXES suitesparse REQUIRED)
+target_include_directories(granulo_fem SYSTEM PRIVATE ${GRANULO_UMFPACK_INCLUDE})
 target_link_libraries(granulo_fem granulo_core_dealii granulo_core nlohmann_json::nlohmann_json
-  LAPACK::LAPACK ${GRANULO_DMUMPS_LIBRARY})
+  LAPACK::LAPACK ${GRANULO_DMUMPS_LIBRARY} ${GRANULO_UMFPACK_LIBRARY})

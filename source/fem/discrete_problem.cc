@@ -7,7 +7,6 @@
 #include <deal.II/fe/fe_values.h>
 
 #include <deal.II/lac/dynamic_sparsity_pattern.h>
-#include <deal.II/lac/sparse_direct.h>
 
 #include <deal.II/numerics/solution_transfer.h>
 #include <deal.II/numerics/vector_tools.h>
@@ -15,6 +14,7 @@
 #include <granulo/fem/banded_lu.h>
 #include <granulo/fem/discrete_problem.h>
 #include <granulo/fem/timing.h>
+#include <granulo/fem/umfpack_solver.h>
 
 #include <algorithm>
 #include <cmath>
@@ -117,6 +117,7 @@ namespace granulo::fem
                                       /*keep_constrained_dofs=*/true);
     sparsity_pattern.copy_from(dsp);
     system_matrix.reinit(sparsity_pattern);
+    direct.reset(); // a new sparsity pattern: a new analysis
     // 1D: the cell-wise numbering gives a narrow band (about two cells'
     // unknowns), where a banded LU is several times cheaper than UMFPACK.
     banded = sparsity_pattern.bandwidth() <= 64;
@@ -221,17 +222,10 @@ namespace granulo::fem
         c.distribute(delta);
         return true;
       }
-    SparseDirectUMFPACK direct;
-    try
-      {
-        direct.initialize(system_matrix);
-      }
-    catch (const ExceptionBase &)
-      {
-        return false; // singular
-      }
+    if (!direct.factorise(system_matrix))
+      return false; // singular
     ++n_linear_solves;
-    direct.vmult(delta, R);
+    direct.solve(R, delta);
     c.distribute(delta);
     return true;
   }

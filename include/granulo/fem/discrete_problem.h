@@ -13,6 +13,7 @@
 #include <deal.II/lac/vector.h>
 
 #include <granulo/fem/discrete_problem_base.h>
+#include <granulo/fem/umfpack_solver.h>
 
 #include <memory>
 #include <vector>
@@ -112,6 +113,8 @@ namespace granulo::fem
     VectorType                   residual;
     /// Linear solves by banded LU (narrow band: 1D) instead of UMFPACK.
     bool                         banded = false;
+    /// UMFPACK, its analysis kept for the mesh (reset by setup_dofs)
+    UmfpackSolver                direct;
   };
 } // namespace granulo::fem
 
