@@ -7,6 +7,7 @@ add_library(granulo_fem STATIC
   problem_parameters.cc
   physics.cc
   cell_stress_ratio.cc
+  cell_fields.cc
   discrete_problem_base.cc
   discrete_problem.cc
   mesh_refinement_parameters.cc

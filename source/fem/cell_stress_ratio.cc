@@ -16,12 +16,14 @@ namespace granulo::fem
   {
     const unsigned int n_q = mu.size();
     mu_c                   = mu;
+    c                      = 1.;
+    mean_mu                = 0.;
     if (dmu)
       dmu_c = *dmu;
     if (variance_scale == 0.)
       return;
 
-    double W = 0., mean_mu = 0., mean_h = 0.;
+    double W = 0., mean_h = 0.;
     for (unsigned int q = 0; q < n_q; ++q)
       {
         W += JxW[q];
@@ -35,7 +37,7 @@ namespace granulo::fem
       V += JxW[q] * (h[q] - mean_h) * (h[q] - mean_h);
     V /= W;
     const double ratio = V / variance_scale;
-    const double c     = 1. / (1. + ratio * ratio);
+    c                  = 1. / (1. + ratio * ratio);
     const double dc_dV = -2. * ratio / variance_scale * c * c;
     for (unsigned int q = 0; q < n_q; ++q)
       mu_c[q] = c * mu[q] + (1. - c) * mean_mu;

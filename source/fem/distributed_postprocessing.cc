@@ -14,6 +14,7 @@
 #include <deal.II/numerics/data_out.h>
 
 #include <granulo/core/output_directory.h>
+#include <granulo/fem/cell_fields.h>
 #include <granulo/fem/derived_fields.h>
 #include <granulo/fem/distributed_postprocessing.h>
 #include <granulo/fem/distributed_problem.h>
@@ -31,12 +32,13 @@ namespace granulo::fem::distributed_postprocessing
   namespace
   {
     /// PointValues as doubles, for MPI.
-    constexpr unsigned int n_fields = 9;
+    constexpr unsigned int n_fields = 10;
     void pack(const PointValues &v, double *out)
     {
-      const double fields[n_fields] = {v.coordinate, v.omega, v.velocity,
-                                       v.g,          v.mu,    v.I,
-                                       v.P,          v.gamma_dot, v.phi};
+      const double fields[n_fields] = {v.coordinate, v.omega,     v.velocity,
+                                       v.g,          v.mu,        v.I,
+                                       v.P,          v.gamma_dot, v.phi,
+                                       v.mu_pointwise};
       std::copy(fields, fields + n_fields, out);
     }
     PointValues unpack(const double *in)
@@ -51,6 +53,7 @@ namespace granulo::fem::distributed_postprocessing
       v.P          = in[6];
       v.gamma_dot  = in[7];
       v.phi        = in[8];
+      v.mu_pointwise = in[9];
       return v;
     }
   } // namespace
@@ -108,7 +111,7 @@ namespace granulo::fem::distributed_postprocessing
     const auto                  &fe   = problem.fe();
     const auto                   comm = problem.communicator();
     const MappingQ1<dim>         mapping;
-    const auto                   u = problem.ghosted_solution();
+    const auto                   u = problem.ghosted_iterate();
     const unsigned int           n = points.size();
     const unsigned int n_processes = Utilities::MPI::n_mpi_processes(comm);
     const unsigned int me          = Utilities::MPI::this_mpi_process(comm);
@@ -152,9 +155,9 @@ namespace granulo::fem::distributed_postprocessing
     MPI_Allreduce(MPI_IN_PLACE, holder.data(), static_cast<int>(n),
                   MPI_UNSIGNED, MPI_MIN, comm);
     std::vector<double> values(n * n_fields, 0.);
-    std::vector<Vector<double>> v(1, Vector<double>(fe.n_components()));
-    std::vector<std::vector<Tensor<1, dim>>> grad(
-      1, std::vector<Tensor<1, dim>>(fe.n_components()));
+    CellFields<dim>     fields(problem.physics_of(), fe,
+                           problem.rigid_velocity());
+    std::vector<PointValues> v;
     for (unsigned int k = 0; k < n; ++k)
       if (holder[k] == me)
         {
@@ -164,13 +167,9 @@ namespace granulo::fem::distributed_postprocessing
                                   update_values | update_gradients |
                                     update_quadrature_points);
           fe_values.reinit(cells[k].first);
-          fe_values.get_function_values(u, v);
-          fe_values.get_function_gradients(u, grad);
-          pack(problem.physics_of().derive(
-                 points[k], v[0][omega_component] + problem.rigid_velocity(),
-                 grad[0][omega_component],
-                 problem.nonlocal() ? v[0][h_component] : 0.),
-               &values[k * n_fields]);
+          fields.evaluate(cells[k].first, fe_values, u,
+                          problem.ghosted_rigid_lift(), v);
+          pack(v[0], &values[k * n_fields]);
         }
     MPI_Allreduce(MPI_IN_PLACE, values.data(), static_cast<int>(values.size()),
                   MPI_DOUBLE, MPI_SUM, comm);
@@ -195,19 +194,16 @@ namespace granulo::fem::distributed_postprocessing
   std::vector<PointValues> profile(const DistributedProblem<dim> &problem)
   {
     const timing::Scope scope("profile");
-    const auto &fe       = problem.fe();
-    const auto  u        = problem.ghosted_solution();
-    const bool  nonlocal = problem.nonlocal();
-    const FEValuesExtractors::Scalar omega(omega_component);
-    const FEValuesExtractors::Scalar h(h_component);
+    const auto &fe = problem.fe();
+    const auto  u  = problem.ghosted_iterate();
     const unsigned int       boundary = problem.scene_of().profile_boundary();
     const QIterated<dim - 1> points(QTrapezoid<1>(), fe.degree);
     FEFaceValues<dim>        fe_values(fe, points,
                                 update_values | update_gradients |
                                   update_quadrature_points);
-    const unsigned int          n = points.size();
-    std::vector<double>         omega_values(n), h_values(n, 0.);
-    std::vector<Tensor<1, dim>> grad_omega(n);
+    CellFields<dim>          fields(problem.physics_of(), fe,
+                           problem.rigid_velocity());
+    std::vector<PointValues> v;
     // this process's samples: r, then the fields
     std::vector<double> local;
     for (const auto &cell : problem.dofs().active_cell_iterators())
@@ -217,20 +213,14 @@ namespace granulo::fem::distributed_postprocessing
               cell->face(f)->boundary_id() == boundary)
             {
               fe_values.reinit(cell, f);
-              fe_values[omega].get_function_values(u, omega_values);
-              fe_values[omega].get_function_gradients(u, grad_omega);
-              if (nonlocal)
-                fe_values[h].get_function_values(u, h_values);
-              for (unsigned int q = 0; q < n; ++q)
+              fields.evaluate(cell, fe_values, u, problem.ghosted_rigid_lift(),
+                              v);
+              for (unsigned int q = 0; q < v.size(); ++q)
                 {
-                  const Point<dim> &x = fe_values.quadrature_point(q);
-                  local.push_back(x[0]);
-                  double fields[n_fields];
-                  pack(problem.physics_of().derive(
-                         x, omega_values[q] + problem.rigid_velocity(),
-                         grad_omega[q], h_values[q]),
-                       fields);
-                  local.insert(local.end(), fields, fields + n_fields);
+                  local.push_back(fe_values.quadrature_point(q)[0]);
+                  double packed[n_fields];
+                  pack(v[q], packed);
+                  local.insert(local.end(), packed, packed + n_fields);
                 }
             }
     std::vector<std::pair<double, PointValues>> samples;
@@ -258,11 +248,16 @@ namespace granulo::fem::distributed_postprocessing
   {
     const auto  &fe = problem.fe();
     const auto   u  = problem.ghosted_solution();
+    const auto   iterate = problem.ghosted_iterate();
     DataOut<dim> data_out;
     data_out.attach_dof_handler(problem.dofs());
     data_out.add_data_vector(u, postprocessing::unknown_names(problem.nonlocal()));
-    const postprocessing::DerivedFields<dim, DistributedProblem<dim>> derived(
-      problem);
+    const postprocessing::DerivedFields<
+      dim, typename DistributedProblem<dim>::DistributedVector>
+      derived(problem.physics_of(), fe, problem.rigid_velocity(),
+              problem.parameters().coordinate_system ==
+                CoordinateSystem::axisymmetric,
+              iterate, problem.ghosted_rigid_lift());
     data_out.add_data_vector(u, derived);
     const auto   &mesh = problem.dofs().get_triangulation();
     Vector<float> level(mesh.n_active_cells()), subdomain(mesh.n_active_cells());

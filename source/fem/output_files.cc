@@ -16,14 +16,14 @@ namespace granulo::fem::output_files
     std::ofstream out(file);
     out << std::setprecision(12);
     out << (axisymmetric ? "r,omega,v_theta" : "y,v_x")
-        << ",g,mu,I,P,gamma_dot,phi\n";
+        << ",g,mu,I,P,gamma_dot,phi,mu_pointwise\n";
     for (const auto &v : profile)
       {
         out << v.coordinate << ',' << v.omega;
         if (axisymmetric)
           out << ',' << v.velocity;
         out << ',' << v.g << ',' << v.mu << ',' << v.I << ',' << v.P << ','
-            << v.gamma_dot << ',' << v.phi << '\n';
+            << v.gamma_dot << ',' << v.phi << ',' << v.mu_pointwise << '\n';
       }
     core::close_checked(out, file);
   }

@@ -14,6 +14,7 @@
 #include <granulo/fem/cell_stress_ratio.h>
 #include <granulo/fem/fluidity_floor.h>
 #include <granulo/fem/physics.h>
+#include <granulo/fem/rigid_lift_gradient.h>
 
 #include <algorithm>
 #include <cmath>
@@ -22,62 +23,20 @@ namespace granulo::fem
 {
   using namespace dealii;
 
-  namespace
+  template <int dim>
+  double Physics<dim>::stress_ratio(const double          s,
+                                    const Tensor<1, dim> &grad_omega,
+                                    const double          h)
   {
-    /// mu = sqrt((s |grad omega| / g)^2 + delta^2): delta keeps d mu / d grad
-    /// omega smooth where grad omega = 0 (rigid rotation); its effect on mu
-    /// is below delta^2 / (2 mu) ~ 1e-24 wherever mu matters.
-    constexpr double mu_smoothing = 1e-12;
-  } // namespace
+    const double a = s * grad_omega.norm() * std::exp(-h);
+    return std::sqrt(a * a + mu_smoothing * mu_smoothing);
+  }
 
-  namespace
+  template <int dim>
+  double Physics<dim>::cell_stress_ratio_width() const
   {
-    /// Adds the gradient of the piecewise-constant lift to @p grad (and
-    /// @p frozen_grad) at every quadrature point: sum_i (L_i - L_0) grad
-    /// phi_i over the omega shape functions, L_0 the cell's first omega
-    /// value. The differences are exact, so a cell whose omega dofs all
-    /// carry the same lift gets exactly 0 (summing L_i grad phi_i would
-    /// leave round-off of the order of eps L / h, which is what the lift is
-    /// there to avoid).
-    template <int dim, typename VectorType>
-    void add_lift_gradient(
-      const FEValues<dim>                        &fe_values,
-      const std::vector<types::global_dof_index> &dof_indices,
-      const VectorType                           &lift,
-      std::vector<Tensor<1, dim>>                &grad,
-      std::vector<Tensor<1, dim>>                *frozen_grad)
-    {
-      const auto &fe    = fe_values.get_fe();
-      bool        first = true, uniform = true;
-      double      L0    = 0.;
-      for (unsigned int i = 0; i < fe.n_dofs_per_cell(); ++i)
-        if (fe.system_to_component_index(i).first == omega_component)
-          {
-            const double L = lift(dof_indices[i]);
-            if (first)
-              L0 = L, first = false;
-            else if (L != L0)
-              uniform = false;
-          }
-      if (uniform)
-        return;
-      const FEValuesExtractors::Scalar omega(omega_component);
-      for (unsigned int i = 0; i < fe.n_dofs_per_cell(); ++i)
-        if (fe.system_to_component_index(i).first == omega_component)
-          {
-            const double dL = lift(dof_indices[i]) - L0;
-            if (dL == 0.)
-              continue;
-            for (unsigned int q = 0; q < grad.size(); ++q)
-              {
-                const Tensor<1, dim> g = dL * fe_values[omega].gradient(i, q);
-                grad[q] += g;
-                if (frozen_grad)
-                  (*frozen_grad)[q] += g;
-              }
-          }
-    }
-  } // namespace
+    return dim == 2 ? params.discretization.cell_stress_ratio_width : 0.;
+  }
 
   template <int dim>
   Physics<dim>::Physics(const ProblemParameters &parameters)
@@ -166,8 +125,7 @@ namespace granulo::fem
       component[i] = fe->system_to_component_index(i).first;
     const double mu_cap = rh.mu_2 - rh.jop_cap * (rh.mu_2 - rh.mu_s);
     hit_jop_cap         = false;
-    CellStressRatio cell_mu(
-      dim == 2 ? params.discretization.cell_stress_ratio_width : 0.);
+    CellStressRatio cell_mu(cell_stress_ratio_width());
     std::vector<double>              mu_q(n_q), JxW(n_q);
     std::vector<std::vector<double>> dmu_q(n_q,
                                            std::vector<double>(dofs_per_cell));
@@ -214,9 +172,7 @@ namespace granulo::fem
                 JxW[q]         = fe_values.JxW(q);
                 if (frozen_stress_ratio)
                   {
-                    const double a = s * frozen_grad_omega[q].norm() *
-                                     std::exp(-frozen_h[q]);
-                    mu_q[q] = std::sqrt(a * a + mu_smoothing * mu_smoothing);
+                    mu_q[q] = stress_ratio(s, frozen_grad_omega[q], frozen_h[q]);
                     continue;
                   }
                 const double inv_g = std::exp(-h_values[q]);
@@ -445,7 +401,8 @@ namespace granulo::fem
         v.mu = rh.local_viscosity(v.gamma_dot, P).value * v.gamma_dot / P;
         v.g  = v.mu > 0 ? v.gamma_dot / v.mu : 0.;
       }
-    v.phi = rh.packing_fraction(v.I);
+    v.mu_pointwise = v.mu;
+    v.phi          = rh.packing_fraction(v.I);
     return v;
   }
 

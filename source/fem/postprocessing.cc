@@ -5,6 +5,8 @@
 #include <deal.II/fe/fe_values.h>
 #include <deal.II/fe/mapping_q1.h>
 
+#include <deal.II/grid/grid_tools.h>
+
 #include <deal.II/numerics/data_out.h>
 #include <deal.II/numerics/data_out_rotation.h>
 #include <deal.II/numerics/data_postprocessor.h>
@@ -67,45 +69,41 @@ namespace granulo::fem::postprocessing
   PointValues point_values(const DiscreteProblem<dim> &problem,
                            const Point<dim>           &p)
   {
-    const auto          &fe = problem.fe();
+    // the cell of VectorTools::point_value
     const MappingQ1<dim> mapping;
-    Vector<double>       values(fe.n_components());
-    const Vector<double> solution = problem.relative_solution();
-    VectorTools::point_value(mapping, problem.dofs(), solution, p, values);
-    std::vector<Tensor<1, dim>> gradients(fe.n_components());
-    VectorTools::point_gradient(mapping, problem.dofs(), solution, p,
-                                gradients);
-    return problem.physics_of().derive(
-      p, values[omega_component] + problem.rigid_velocity(),
-      gradients[omega_component], problem.nonlocal() ? values[h_component] : 0.);
+    const auto           cell_point =
+      GridTools::find_active_cell_around_point(mapping, problem.dofs(), p);
+    AssertThrow(cell_point.first.state() == IteratorState::valid,
+                ExcMessage("a point of a profile lies outside the mesh"));
+    const Quadrature<dim> q(
+      GeometryInfo<dim>::project_to_unit_cell(cell_point.second));
+    FEValues<dim> fe_values(mapping, problem.fe(), q,
+                            update_values | update_gradients |
+                              update_quadrature_points);
+    fe_values.reinit(cell_point.first);
+    CellFields<dim> fields(problem.physics_of(), problem.fe(),
+                           problem.rigid_velocity());
+    std::vector<PointValues> values;
+    fields.evaluate(cell_point.first, fe_values, problem.solution(),
+                    problem.rigid_lift(), values);
+    return values[0];
   }
 
   template <int dim>
   std::vector<PointValues> profile(const DiscreteProblem<dim> &problem)
   {
     const auto &fe       = problem.fe();
-    const Vector<double> solution = problem.relative_solution();
-    const bool           nonlocal = problem.nonlocal();
     std::vector<std::pair<double, PointValues>> samples;
     const unsigned int p = fe.degree;
-    const FEValuesExtractors::Scalar omega(omega_component);
-    const FEValuesExtractors::Scalar h(h_component);
+    CellFields<dim>    fields(problem.physics_of(), fe,
+                           problem.rigid_velocity());
+    std::vector<PointValues> values;
 
-    auto collect = [&](auto &fe_values, unsigned int n) {
-      std::vector<double>         omega_values(n), h_values(n, 0.);
-      std::vector<Tensor<1, dim>> grad_omega(n);
-      fe_values[omega].get_function_values(solution, omega_values);
-      fe_values[omega].get_function_gradients(solution, grad_omega);
-      if (nonlocal)
-        fe_values[h].get_function_values(solution, h_values);
-      for (unsigned int q = 0; q < n; ++q)
-        {
-          const Point<dim> &x = fe_values.quadrature_point(q);
-          samples.emplace_back(
-            x[0], problem.physics_of().derive(
-                    x, omega_values[q] + problem.rigid_velocity(),
-                    grad_omega[q], h_values[q]));
-        }
+    auto collect = [&](const auto &cell, const FEValuesBase<dim> &fe_values) {
+      fields.evaluate(cell, fe_values, problem.solution(),
+                      problem.rigid_lift(), values);
+      for (unsigned int q = 0; q < values.size(); ++q)
+        samples.emplace_back(fe_values.quadrature_point(q)[0], values[q]);
     };
 
     if constexpr (dim == 1)
@@ -117,7 +115,7 @@ namespace granulo::fem::postprocessing
         for (const auto &cell : problem.dofs().active_cell_iterators())
           {
             fe_values.reinit(cell);
-            collect(fe_values, points.size());
+            collect(cell, fe_values);
           }
       }
     else
@@ -133,7 +131,7 @@ namespace granulo::fem::postprocessing
                 cell->face(f)->boundary_id() == boundary)
               {
                 fe_values.reinit(cell, f);
-                collect(fe_values, points.size());
+                collect(cell, fe_values);
               }
       }
 
@@ -155,6 +153,18 @@ namespace granulo::fem::postprocessing
 
   namespace
   {
+    /// The VTU fields of @p problem's iterate (DerivedFields).
+    template <int dim>
+    DerivedFields<dim, Vector<double>>
+    derived_fields(const DiscreteProblem<dim> &problem)
+    {
+      return DerivedFields<dim, Vector<double>>(
+        problem.physics_of(), problem.fe(), problem.rigid_velocity(),
+        problem.parameters().coordinate_system ==
+          CoordinateSystem::axisymmetric,
+        problem.solution(), problem.rigid_lift());
+    }
+
     /// Writes the patches of @p data_out to STEM.vtu with its STEM.pvd.
     template <typename DataOutType>
     void write_vtu_with_pvd(const DataOutType &data_out,
@@ -181,7 +191,7 @@ namespace granulo::fem::postprocessing
       DataOutRotation<2>     data_out;
       data_out.attach_dof_handler(problem.dofs());
       data_out.add_data_vector(solution, unknown_names(problem.nonlocal()));
-      const DerivedFields<2, DiscreteProblem<2>> derived(problem);
+      const auto derived = derived_fields(problem);
       data_out.add_data_vector(solution, derived);
       data_out.build_patches(patches_per_turn);
       write_vtu_with_pvd(data_out, directory, "solution_3d");
@@ -196,7 +206,7 @@ namespace granulo::fem::postprocessing
     data_out.attach_dof_handler(problem.dofs());
     const Vector<double> solution = problem.relative_solution();
     data_out.add_data_vector(solution, unknown_names(problem.nonlocal()));
-    const DerivedFields<dim, DiscreteProblem<dim>> derived(problem);
+    const auto derived = derived_fields(problem);
     data_out.add_data_vector(solution, derived);
     // refinement level of every cell
     Vector<float> level(problem.dofs().get_triangulation().n_active_cells());

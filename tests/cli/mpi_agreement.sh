@@ -3,7 +3,8 @@
 # `mpirun -np 2 granulo solve ...` (granulo execs granulo-fem in place on
 # every process), against the serial solver on the same problem. The torques
 # on all walls and omega along a profile must agree to the solver tolerance
-# (relative 1e-8; both are converged to a scaled residual of 1e-12), and the
+# (relative 1e-8; both are converged to a scaled residual of 1e-12), so must
+# the stress ratios mu and mu_pointwise along it and mu_wall, and the
 # output folder must hold every file once (written by process 0, the VTU by
 # all through MPI-IO). Cases (second argument):
 # - thesis-cell: on a coarse mesh with two adaptive refinement cycles
@@ -62,15 +63,29 @@ for wall, T in s["torques"].items():
 if s["n_dofs"] != p["n_dofs"]:
     failures += 1
     print("FAIL n_dofs", s["n_dofs"], p["n_dofs"])
-def omega(path):
-    return {round(float(r["r"]), 12): float(r["omega"]) for r in csv.DictReader(open(path))}
+def field(path, name):
+    return {round(float(r["r"]), 12): float(r[name]) for r in csv.DictReader(open(path))}
 profile = os.environ["PROFILE"]
-a, b = omega("serial/" + profile), omega("parallel/" + profile)
-common = sorted(set(a) & set(b))
-worst = max(abs(a[r] - b[r]) for r in common) / max(abs(v) for v in a.values())
-ok = len(common) == len(a) == len(b) and worst < 1e-8
-failures += not ok
-print(("ok  " if ok else "FAIL"), f"omega along {profile}: {len(common)} of {len(a)} radii, largest difference {worst:.1e} of max |omega|")
+# omega, and the stress ratio of the fluidity source (the cell stress ratio)
+# and the pointwise one, which the two post-processings compute apart
+for name in ["omega", "mu", "mu_pointwise"]:
+    a, b = field("serial/" + profile, name), field("parallel/" + profile, name)
+    common = sorted(set(a) & set(b))
+    worst = max(abs(a[r] - b[r]) for r in common) / max(abs(v) for v in a.values())
+    ok = len(common) == len(a) == len(b) and worst < 1e-8
+    failures += not ok
+    print(("ok  " if ok else "FAIL"), f"{name} along {profile}: {len(common)} of {len(a)} radii, largest difference {worst:.1e} of max |{name}|")
+for wall, mu in s["mu_wall"].items():
+    d = abs(p["mu_wall"][wall] - mu) / abs(mu)
+    ok = d < 1e-8
+    failures += not ok
+    print(("ok  " if ok else "FAIL"), f"mu_wall {wall}: serial {mu:.12g}, 2 ranks {p['mu_wall'][wall]:.12g}, rel. diff {d:.1e}")
+for run in ["serial", "parallel"]:
+    vtu = open(os.path.join(run, "solution.vtu"), errors="replace").read()
+    for name in ["mu", "mu_pointwise"]:
+        if f'Name="{name}"' not in vtu:
+            failures += 1
+            print("FAIL", run, "solution.vtu has no field", name)
 for f in ["parameters.prm", "profile.csv", "profile_bottom.csv", "profile_mid_height.csv", "solution.vtu", "solution.pvd", "summary.json"]:
     if not os.path.getsize(os.path.join("parallel", f)):
         failures += 1

@@ -8,6 +8,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
@@ -360,6 +361,60 @@ TEST(Solutions, TwoDimensionalAnnulusWithFreeEndsReducesToTheRadialProblem)
         EXPECT_NEAR(v2.g / v1.g, 1., 1e-7) << r << ", " << z;
       }
   }
+}
+
+// The stress ratio in the output (profiles, point values, mu_wall, VTU) is
+// the one the fluidity equation uses, the cell stress ratio of 2D
+// (cell_stress_ratio.h), against the analytic one: in a Couette cell
+// without gravity (the 2D annulus with free ends, uniform P) the torque
+// balance gives tau r^2 = T / (2 pi H), so mu(r) = T / (2 pi H P r^2) with
+// T the inner wall's torque (from the wall reactions, not from the output
+// points). On 30 cells of degree 2 the cell stress ratio follows it within
+// 4.5 % across the whole gap, g falling by 11 decades (measured), while the
+// pointwise gamma_dot / g (mu_pointwise) swings by up to 94 % in the
+// creeping cells, where g varies by several e-folds per cell.
+TEST(Solutions, TwoDimensionalAnnulusOutputsTheCellStressRatio)
+{
+  auto p = read_prm("prm/couette-1d-nonlocal.prm",
+                    {"Dimension=2", "Geometry/Height=0.01",
+                     "Discretization/Number of cells along z=2",
+                     "Boundary conditions/Bottom=free",
+                     "Boundary conditions/Top surface=free",
+                     "Discretization/Degree=2",
+                     "Discretization/Number of cells=30"});
+  ASSERT_GT(p.discretization.cell_stress_ratio_width, 0.);
+  SteadySolver<2> solver(p);
+  solver.setup();
+  ASSERT_TRUE(solver.solve().converged);
+  const double T = solver.wall_loads()["inner"];
+  const double H = 0.01, P = 1e4;
+  const auto   mu_exact = [&](const double r) {
+    return T / (2. * M_PI * H * P * r * r);
+  };
+  double worst_cell = 0., worst_pointwise = 0.;
+  const auto top = solver.profile();
+  ASSERT_GT(top.size(), 50u);
+  for (const auto &v : top)
+    {
+      const double exact = mu_exact(v.coordinate);
+      worst_cell = std::max(worst_cell, std::abs(v.mu / exact - 1.));
+      worst_pointwise =
+        std::max(worst_pointwise, std::abs(v.mu_pointwise / exact - 1.));
+    }
+  EXPECT_LT(worst_cell, 0.06);
+  EXPECT_GT(worst_pointwise, 0.5); // the pointwise one is not what mu is
+  EXPECT_GT(top.back().g / top.front().g, 0.); // g stays positive
+  EXPECT_LT(top.back().g / top.front().g, 1e-9); // across the creeping zone
+  // inside the cell, off the faces, and at the inner wall (resolved cells:
+  // the discretisation error alone)
+  for (const double r : {0.0625, 0.075, 0.09, 0.11})
+    {
+      const auto v = solver.point_values(dealii::Point<2>(r, 0.0037));
+      EXPECT_NEAR(v.mu / mu_exact(r), 1., 0.06) << "r = " << r;
+    }
+  EXPECT_NEAR(solver.point_values(dealii::Point<2>(0.06, 0.005)).mu /
+                mu_exact(0.06),
+              1., 2e-3);
 }
 
 // The Picard baseline reaches the same discrete solution as Newton (both

@@ -42,6 +42,10 @@ namespace granulo::fem
                 const std::vector<std::vector<double>> *shape_h);
 
     double value(const unsigned int q) const { return mu_c[q]; }
+    /// mu_c at any point of the cell whose pointwise stress ratio is @p mu
+    /// (output points): c mu + (1 - c) mean_K(mu), with the c and the mean
+    /// of the last reinit; equal to value(q) at its quadrature points.
+    double at(const double mu) const { return c * mu + (1. - c) * mean_mu; }
     /// d mu_c(q) / d u_j (after reinit with @p dmu).
     double derivative(const unsigned int q, const unsigned int j) const
     {
@@ -51,6 +55,7 @@ namespace granulo::fem
 
   private:
     double                           variance_scale;
+    double                           c = 1., mean_mu = 0.;
     std::vector<double>              mu_c;
     std::vector<std::vector<double>> dmu_c;
     std::vector<double>              mean_derivative, variance_derivative;

@@ -27,7 +27,10 @@ namespace granulo::fem
     double omega;      ///< angular velocity, or v_x in cartesian scenes
     double velocity;   ///< v_theta = r omega, or v_x
     double g;          ///< fluidity gamma_dot / mu
-    double mu;         ///< stress ratio
+    /// stress ratio of the fluidity source: in 2D the cell stress ratio
+    /// (cell_stress_ratio.h), that the equations use; else mu_pointwise
+    double mu;
+    double mu_pointwise; ///< gamma_dot / g = |tau| / P at the point
     double I;          ///< inertial number
     double P;          ///< pressure
     double gamma_dot;  ///< equivalent shear rate
@@ -92,11 +95,24 @@ namespace granulo::fem
                   const VectorType *frozen_stress = nullptr,
                   const VectorType *rigid_lift    = nullptr) const;
 
-    /// Derived fields at a point from omega (absolute), grad omega and h.
+    /// Derived fields at a point from omega (absolute), grad omega and h;
+    /// mu = mu_pointwise there (CellFields sets the cell stress ratio).
     PointValues derive(const dealii::Point<dim>     &x,
                        double                        omega,
                        const dealii::Tensor<1, dim> &grad_omega,
                        double                        h) const;
+
+    /// mu = sqrt(a^2 + delta^2), a = s |grad omega| / g, g = exp(h): the
+    /// pointwise stress ratio of the fluidity source; delta keeps d mu / d
+    /// grad omega smooth where grad omega = 0 (rigid rotation); its effect
+    /// on mu is below delta^2 / (2 mu) ~ 1e-24 wherever mu matters.
+    static double stress_ratio(double                        s,
+                               const dealii::Tensor<1, dim> &grad_omega,
+                               double                        h);
+    static constexpr double mu_smoothing = 1e-12;
+    /// Width of the cell stress ratio (cell_stress_ratio.h) in e-folds, 0
+    /// where it is not used (1D).
+    double cell_stress_ratio_width() const;
 
     /// Whether the last assembly met the Jop cap just below mu_2.
     mutable bool hit_jop_cap = false;
