@@ -149,13 +149,16 @@ TEST(MeshRefinement, CreepingRegionTurningWithAWallSurvivesTheTransfer)
   EXPECT_LE(r.mesh_cycles[1].iterations, 8u);
 }
 
-// Every mesh but the last is solved to Intermediate tolerance (default
-// 1e-3): in fewer iterations, and the torques change far less than the
-// discretisation error. The marking takes a fixed fraction of the cells,
-// so the meshes have the same sizes; a cell whose indicator ties with the
-// threshold can change sides (here 1e-4 and 1e-3 give the same meshes, and
-// torques within 6.4e-6 relative of the tight solve's, against 2e-3
-// between this last mesh and uniform 120 x 80: bottom 12.62971 vs 12.6058).
+// Every mesh but the last is solved to Intermediate tolerance: in fewer
+// iterations, and the torques change far less than the discretisation
+// error. The marking takes a fixed fraction of the cells, so the meshes
+// have the same sizes; a cell whose indicator ties with the threshold can
+// change sides (here 1e-4 and 1e-3 give the same meshes, and torques
+// within 6.4e-6 relative of the tight solve's, against 2e-3 between this
+// last mesh and uniform 120 x 80: bottom 12.62971 vs 12.6058; at the
+// default 1e-2 one tie changes sides, 1262 -> 1270 unknowns on the first
+// refined mesh, and the torques are within 8e-5 relative of the tight
+// solve's, in 15 Newton iterations instead of 19 at 1e-3 and 26 tight).
 TEST(MeshRefinement, IntermediateMeshesToALooserToleranceSaveIterations)
 {
   auto with = [](const std::string &tolerance) {
@@ -180,6 +183,57 @@ TEST(MeshRefinement, IntermediateMeshesToALooserToleranceSaveIterations)
   for (const auto &t : tight.torques)
     EXPECT_NEAR(loose.torques.at(t.first), t.second, 1e-4 * std::abs(t.second))
       << t.first;
+}
+
+// The split-bottom example (prm/split-bottom.prm: 40 x 30, two adaptive
+// cycles, 37,128 unknowns) with the default Intermediate tolerance (1e-2)
+// against every mesh converged to the solver's tolerance (0): the same
+// meshes, torques to 1e-6 relative (measured: 1e-15), the same top
+// profile, and fewer Newton iterations (25 against 32: 17 + 3 + 5 against
+// 20 + 7 + 5; the last mesh to the solver's tolerance in both).
+TEST(MeshRefinement, SplitBottomExampleIntermediateMeshesToTheDefaultTolerance)
+{
+  auto run = [](const std::vector<std::string> &overrides) {
+    auto p           = read_prm("prm/split-bottom.prm", overrides);
+    p.solver.verbose = false;
+    auto solver      = std::make_unique<SteadySolver<2>>(p);
+    solver->setup();
+    Result r;
+    r.report = solver->solve();
+    EXPECT_TRUE(r.report.converged) << r.report.failure_reason;
+    r.torques = solver->wall_loads();
+    r.n_dofs  = solver->n_dofs();
+    return std::make_pair(std::move(r), std::move(solver));
+  };
+  const auto [loose, loose_solver] = run({});
+  const auto [tight, tight_solver] =
+    run({"Mesh refinement/Intermediate tolerance=0"});
+  const double final_tolerance =
+    read_prm("prm/split-bottom.prm", {}).solver.tolerance;
+  ASSERT_EQ(loose.report.mesh_cycles.size(), 3u);
+  ASSERT_EQ(tight.report.mesh_cycles.size(), 3u);
+  for (unsigned int c = 0; c < 3; ++c)
+    {
+      EXPECT_EQ(loose.report.mesh_cycles[c].n_cells,
+                tight.report.mesh_cycles[c].n_cells);
+      EXPECT_EQ(loose.report.mesh_cycles[c].n_dofs,
+                tight.report.mesh_cycles[c].n_dofs);
+      EXPECT_EQ(loose.report.mesh_cycles[c].tolerance,
+                c < 2 ? 1e-2 : final_tolerance);
+    }
+  EXPECT_EQ(loose.n_dofs, 37128u);
+  ASSERT_EQ(loose.torques.size(), 4u);
+  for (const auto &t : tight.torques)
+    EXPECT_NEAR(loose.torques.at(t.first), t.second, 1e-6 * std::abs(t.second))
+      << t.first;
+  const auto loose_profile = loose_solver->profile();
+  const auto tight_profile = tight_solver->profile();
+  ASSERT_EQ(loose_profile.size(), tight_profile.size());
+  for (unsigned int i = 0; i < loose_profile.size(); ++i)
+    EXPECT_NEAR(loose_profile[i].omega, tight_profile[i].omega, 1e-6 * 0.16)
+      << "top profile point " << i;
+  EXPECT_LT(loose.report.iterations, tight.report.iterations);
+  EXPECT_LE(loose.report.iterations, 25u);
 }
 
 // When the cell budget stops the refinement before the last cycle, the

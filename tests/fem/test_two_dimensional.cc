@@ -5,6 +5,9 @@
 
 #include <deal.II/grid/tria.h>
 
+#include <granulo/fem/continuation.h>
+#include <granulo/fem/discrete_problem.h>
+#include <granulo/fem/physics.h>
 #include <granulo/fem/scene.h>
 #include <granulo/fem/steady_solver.h>
 
@@ -43,6 +46,121 @@ namespace
       }
     EXPECT_GT(largest, 0.);
     return std::abs(sum) / largest;
+  }
+
+  /// A problem that counts the frozen-stress fluidity solves (Jacobians
+  /// assembled with omega frozen), which only the fluidity predictor of the
+  /// continuation makes: Newton assembles the full Jacobian, its line
+  /// search the one with ln g frozen.
+  class CountingProblem : public NonlinearProblem
+  {
+  public:
+    explicit CountingProblem(DiscreteProblem<2> &p) : p(p) {}
+    unsigned int frozen_stress_solves = 0;
+
+    VectorType       &solution() override { return p.solution(); }
+    const VectorType &solution() const override { return p.solution(); }
+    bool nonlocal() const override { return p.nonlocal(); }
+    bool is_log_fluidity(unsigned int i) const override
+    {
+      return p.is_log_fluidity(i);
+    }
+    void assemble_residual(const VectorType &u, Frozen f, VectorType &R,
+                           const VectorType *s) const override
+    {
+      p.assemble_residual(u, f, R, s);
+    }
+    void assemble_jacobian(const VectorType &u, Frozen f, VectorType &R,
+                           const VectorType *s, bool record) override
+    {
+      if (f == Frozen::omega)
+        ++frozen_stress_solves;
+      p.assemble_jacobian(u, f, R, s, record);
+    }
+    bool solve_linearised(Frozen f, const VectorType &R,
+                          VectorType &delta) override
+    {
+      return p.solve_linearised(f, R, delta);
+    }
+    double residual_norm(const VectorType &R, const VectorType &u) const override
+    {
+      return p.residual_norm(R, u);
+    }
+    std::pair<double, double>
+    residual_norms_by_field(const VectorType &R,
+                            const VectorType &u) const override
+    {
+      return p.residual_norms_by_field(R, u);
+    }
+    double merit(const VectorType &R) const override { return p.merit(R); }
+    bool   all_finite(const VectorType &v) const override
+    {
+      return p.all_finite(v);
+    }
+    double max_over_processes(double x) const override
+    {
+      return p.max_over_processes(x);
+    }
+    unsigned int linear_solves() const override { return p.linear_solves(); }
+    double       amplitude() const override { return p.amplitude(); }
+    void         set_amplitude(double A) override { p.set_amplitude(A); }
+    double       speed_factor() const override { return p.speed_factor(); }
+    void set_speed_factor(double f) override { p.set_speed_factor(f); }
+    void rescale_speeds(double f, double ratio) override
+    {
+      p.rescale_speeds(f, ratio);
+    }
+    void   set_initial_guess() override { p.set_initial_guess(); }
+    double velocity_scale() const override { return p.velocity_scale(); }
+    void   set_velocity_scale(double s) override { p.set_velocity_scale(s); }
+    double initial_inertial_number() const override
+    {
+      return p.initial_inertial_number();
+    }
+    double gap() const override { return p.gap(); }
+    void   set_local_regularisation(double I) override
+    {
+      p.set_local_regularisation(I);
+    }
+    void recentre() override { p.recentre(); }
+    void save(VectorType &state) const override { p.save(state); }
+    void restore(const VectorType &state) override { p.restore(state); }
+    bool line_search() const override { return p.line_search(); }
+    bool solve_omega_in_line_search() const override
+    {
+      return p.solve_omega_in_line_search();
+    }
+    bool logarithmic_fluidity_rows() const override
+    {
+      return p.logarithmic_fluidity_rows();
+    }
+    bool verbose() const override { return p.verbose(); }
+
+  private:
+    DiscreteProblem<2> &p;
+  };
+
+  /// The 2D continuation (as SteadySolver runs it) on the coarse thesis
+  /// cell with the given fluidity rows: its report and the frozen-stress
+  /// solves it made.
+  std::pair<SolveReport, unsigned int>
+  continuation_on_thesis_cell(const std::string &fluidity_rows)
+  {
+    auto p = read_prm("prm/thesis-cell.prm",
+                      {"Discretization/Number of cells=12",
+                       "Discretization/Number of cells along z=6",
+                       "Discretization/Fluidity test function=" + fluidity_rows});
+    p.solver.verbose = false;
+    const auto         scene = make_scene<2>(p);
+    Physics<2>         physics(p);
+    DiscreteProblem<2> problem(p, physics, *scene);
+    problem.setup();
+    problem.set_initial_guess();
+    CountingProblem   counting(problem);
+    const SolveReport r = continuation::solve_nonlocal(
+      counting, p.solver, p.rheology.A, p.material.grain_diameter, false,
+      1e-2);
+    return {r, counting.frozen_stress_solves};
   }
 } // namespace
 
@@ -219,4 +337,23 @@ TEST(TwoDimensional, SplitBottomMeshIsGradedAwayFromTheSplit)
       const double h0 = q == 1. ? 1e-3 : 0.02 * (g - 1) / (std::pow(g, 20) - 1);
       EXPECT_NEAR(h_split, h0, 1e-12);
     }
+}
+
+// The fluidity predictor of the continuation solves the fluidity rows at
+// frozen stress by relative corrections of g, exact for the rows tested
+// with psi (linear in g) but not for the psi / g (Riccati) rows of 2D,
+// where every prediction measured raised the residual and was discarded.
+// So with psi / g rows the continuation makes no prediction (no frozen-
+// stress solve), with psi rows it still does; both converge in more than
+// one stage.
+TEST(TwoDimensional, ContinuationPredictsTheFluidityForPsiRowsOnly)
+{
+  const auto [riccati, riccati_solves] = continuation_on_thesis_cell("psi/g");
+  ASSERT_TRUE(riccati.converged) << riccati.failure_reason;
+  EXPECT_GE(riccati.continuation_stages.size(), 2u);
+  EXPECT_EQ(riccati_solves, 0u);
+  const auto [linear, linear_solves] = continuation_on_thesis_cell("psi");
+  ASSERT_TRUE(linear.converged) << linear.failure_reason;
+  EXPECT_GE(linear.continuation_stages.size(), 2u);
+  EXPECT_GT(linear_solves, 0u);
 }

@@ -98,6 +98,10 @@ namespace granulo::fem
     {
       return nonlocal() && params.solver.solves_omega_in_line_search(dim);
     }
+    bool logarithmic_fluidity_rows() const override
+    {
+      return params.discretization.logarithmic_fluidity_rows(dim);
+    }
 
     void reset_linear_solves() { n_linear_solves = 0; }
 

@@ -137,6 +137,10 @@ namespace granulo::fem
     virtual bool line_search() const = 0;
     /// Newton: re-solve omega at each line-search trial fluidity.
     virtual bool solve_omega_in_line_search() const { return false; }
+    /// Whether the fluidity rows are tested with psi / g (their Riccati form
+    /// in ln g, not linear in g at frozen stress) instead of psi (linear in
+    /// g: what the fluidity predictor of the continuation relies on).
+    virtual bool logarithmic_fluidity_rows() const { return false; }
     virtual bool verbose() const     = 0;
   };
 } // namespace granulo::fem

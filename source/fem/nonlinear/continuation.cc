@@ -82,6 +82,17 @@ namespace granulo::fem::continuation
         // as too long and shortened at once: running Newton from there
         // costs a stage's worth of iterations to fail (unless the step is
         // short already: residual within 100x the stage tolerance).
+        // With psi / g fluidity rows (2D's default) the predictor is not
+        // tried: its relative corrections of g solve the rows tested with
+        // psi, which are linear in g at frozen stress, and the Riccati rows
+        // are not; in 136 verbose 2D runs (803 predictions: the split-
+        // bottom example and its variants, annulus-2d, the coarse cells)
+        // every prediction raised the residual (split-bottom example: 1.36
+        // -> 1.2e4) and was discarded, after 4-8 linear solves. Skipping
+        // it leaves every iterate as it was (split-bottom example 46 -> 38
+        // linear solves, thesis cell 21 -> 13, the same iterations and
+        // torques).
+        const bool predict = !first && !problem.logarithmic_fluidity_rows();
         set_amplitude(t_next);
         if (problem.verbose())
           std::cout << "  continuation: A = " << std::defaultfloat
@@ -90,7 +101,8 @@ namespace granulo::fem::continuation
                     << std::pow(speed_start, 1. - t_next) << std::endl;
         double     unpredicted_norm = 0;
         const bool prediction_rejected =
-          !first && !fluidity_predictor::predict(problem, tolerance, unpredicted_norm);
+          predict &&
+          !fluidity_predictor::predict(problem, tolerance, unpredicted_norm);
         scale_speeds(t_next, t);
         const bool amplitude_step =
           std::abs(std::log(problem.amplitude() / A_before)) >
