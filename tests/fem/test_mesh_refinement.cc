@@ -155,10 +155,10 @@ TEST(MeshRefinement, CreepingRegionTurningWithAWallSurvivesTheTransfer)
 // have the same sizes; a cell whose indicator ties with the threshold can
 // change sides (here 1e-4 and 1e-3 give the same meshes, and torques
 // within 6.4e-6 relative of the tight solve's, against 2e-3 between this
-// last mesh and uniform 120 x 80: bottom 12.62971 vs 12.6058; at the
-// default 1e-2 one tie changes sides, 1262 -> 1270 unknowns on the first
-// refined mesh, and the torques are within 8e-5 relative of the tight
-// solve's, in 15 Newton iterations instead of 19 at 1e-3 and 26 tight).
+// last mesh and uniform 120 x 80: bottom 12.62971 vs 12.6058; at 1e-2
+// one tie changes sides, 1262 -> 1270 unknowns on the first refined mesh,
+// and the torques are within 8e-5 relative of the tight solve's, in 15
+// Newton iterations instead of 19 at 1e-3 and 26 tight).
 TEST(MeshRefinement, IntermediateMeshesToALooserToleranceSaveIterations)
 {
   auto with = [](const std::string &tolerance) {
@@ -186,12 +186,12 @@ TEST(MeshRefinement, IntermediateMeshesToALooserToleranceSaveIterations)
 }
 
 // The split-bottom example (prm/split-bottom.prm: 40 x 30, two adaptive
-// cycles, 37,128 unknowns) with the default Intermediate tolerance (1e-2)
-// against every mesh converged to the solver's tolerance (0): the same
+// cycles, 37,128 unknowns) with its Intermediate tolerance (1e-2, set in
+// the prm) against every mesh converged to the solver's tolerance (0): the same
 // meshes, torques to 1e-6 relative (measured: 1e-15), the same top
 // profile, and fewer Newton iterations (25 against 32: 17 + 3 + 5 against
 // 20 + 7 + 5; the last mesh to the solver's tolerance in both).
-TEST(MeshRefinement, SplitBottomExampleIntermediateMeshesToTheDefaultTolerance)
+TEST(MeshRefinement, SplitBottomExampleIntermediateMeshesToItsTolerance)
 {
   auto run = [](const std::vector<std::string> &overrides) {
     auto p           = read_prm("prm/split-bottom.prm", overrides);
