@@ -8,6 +8,7 @@
 #include <granulo/fem/discrete_problem.h>
 #include <granulo/fem/distributed_postprocessing.h>
 #include <granulo/fem/distributed_problem.h>
+#include <granulo/fem/fluidity_predictor.h>
 #include <granulo/fem/mesh_refinement.h>
 #include <granulo/fem/newton.h>
 #include <granulo/fem/picard.h>
@@ -249,6 +250,23 @@ namespace granulo::fem
                     << " cells, " << n_dofs() << " unknowns" << std::endl;
         Timer cycle_timer;
         reset_linear_solves();
+        // omega first, at the carried-over ln g (one linear solve: the
+        // omega equation is linear in omega at fixed g). The transfer
+        // leaves an omega residual of 10-34 in the scaled measure on the
+        // first refined mesh, and Newton's full first step from it can
+        // throw ln g off: at H = 68 mm (deep fill) Newton from the
+        // carried-over solution then failed after 20 iterations and that
+        // mesh was solved again from the initial guess (69 iterations in
+        // all); with omega solved first it converges in 4 (32 in all;
+        // H = 10 / 50 mm 23 -> 21 / 34 -> 31, the example 25 as before, the
+        // same meshes and torques to 1e-14).
+        if (nl.nonlocal())
+          {
+            NonlinearProblem::VectorType carried;
+            nl.save(carried);
+            if (!fluidity_predictor::solve_velocity_at_fixed_fluidity(nl))
+              nl.restore(carried);
+          }
         SolveReport r = newton::iterate(nl, tolerance,
                                         sp.max_iterations, true);
         r.wall_time_s   = cycle_timer.wall_time();

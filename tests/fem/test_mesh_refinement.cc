@@ -149,16 +149,39 @@ TEST(MeshRefinement, CreepingRegionTurningWithAWallSurvivesTheTransfer)
   EXPECT_LE(r.mesh_cycles[1].iterations, 8u);
 }
 
+// Regression: the deep fill (H = 68 mm, H/R_s = 0.8) of the bundled set-up.
+// The transfer leaves an omega residual of 34 (scaled) on the first refined
+// mesh; Newton's full first step from there threw ln g off (residual 76),
+// Newton failed after 20 iterations and the mesh was solved again from the
+// initial guess (27 more). With omega solved first at the carried-over
+// ln g (one linear solve) Newton converges from the carried-over solution
+// in 4.
+TEST(MeshRefinement, DeepSplitBottomFillConvergesFromTheCarriedOverSolution)
+{
+  auto p = read_prm("prm/split-bottom.prm", {"Geometry/Height=0.068",
+                                             "Mesh refinement/Refinement cycles=1"});
+  p.solver.verbose = false;
+  SteadySolver<2> solver(p);
+  solver.setup();
+  const SolveReport r = solver.solve();
+  ASSERT_TRUE(r.converged) << r.failure_reason;
+  ASSERT_EQ(r.mesh_cycles.size(), 2u);
+  EXPECT_TRUE(r.mesh_cycles[1].from_previous_mesh);
+  EXPECT_LE(r.mesh_cycles[1].iterations, 8u);
+}
+
 // Every mesh but the last is solved to Intermediate tolerance: in fewer
 // iterations, and the torques change far less than the discretisation
 // error. The marking takes a fixed fraction of the cells, so the meshes
-// have the same sizes; a cell whose indicator ties with the threshold can
-// change sides (here 1e-4 and 1e-3 give the same meshes, and torques
-// within 6.4e-6 relative of the tight solve's, against 2e-3 between this
-// last mesh and uniform 120 x 80: bottom 12.62971 vs 12.6058; at 1e-2
-// one tie changes sides, 1262 -> 1270 unknowns on the first refined mesh,
-// and the torques are within 8e-5 relative of the tight solve's, in 15
-// Newton iterations instead of 19 at 1e-3 and 26 tight).
+// have the same sizes but for a cell whose indicator ties with the
+// threshold, which can change sides: with omega solved first on each
+// refined mesh (steady_solver.cc) 1e-3 gives the tight solve's meshes but
+// the last (4580 unknowns against 4578), torques within 1.6e-6 relative of
+// the tight solve's, against 2e-3 between this last mesh and uniform
+// 120 x 80 (bottom 12.62971 vs 12.6058), in 17 Newton iterations against
+// 25 (before it: the same meshes, 6.4e-6, 19 against 26); at 1e-2 one
+// tie changes sides already on the first refined mesh (1270 unknowns
+// against 1262), torques within 1.6e-5, 14 iterations.
 TEST(MeshRefinement, IntermediateMeshesToALooserToleranceSaveIterations)
 {
   auto with = [](const std::string &tolerance) {
@@ -173,15 +196,18 @@ TEST(MeshRefinement, IntermediateMeshesToALooserToleranceSaveIterations)
     read_prm("prm/thesis-cell.prm", coarse_adaptive).solver.tolerance;
   for (unsigned int c = 0; c < 4; ++c)
     {
-      EXPECT_EQ(loose.report.mesh_cycles[c].n_dofs,
-                tight.report.mesh_cycles[c].n_dofs);
+      // the same mesh up to a tie (a cell and its neighbours' hanging
+      // nodes: a few unknowns)
+      EXPECT_NEAR(loose.report.mesh_cycles[c].n_dofs,
+                  tight.report.mesh_cycles[c].n_dofs,
+                  0.005 * tight.report.mesh_cycles[c].n_dofs);
       EXPECT_EQ(loose.report.mesh_cycles[c].tolerance,
                 c < 3 ? 1e-3 : final_tolerance);
       EXPECT_EQ(tight.report.mesh_cycles[c].tolerance, final_tolerance);
     }
   EXPECT_LT(loose.report.iterations, tight.report.iterations);
   for (const auto &t : tight.torques)
-    EXPECT_NEAR(loose.torques.at(t.first), t.second, 1e-4 * std::abs(t.second))
+    EXPECT_NEAR(loose.torques.at(t.first), t.second, 1e-5 * std::abs(t.second))
       << t.first;
 }
 
