@@ -49,8 +49,12 @@ namespace granulo::fem
                       "[-]; their solutions only choose the cells to refine "
                       "and start the next mesh, so converging them to round-"
                       "off costs iterations that change nothing (split-"
-                      "bottom example: same meshes, torques to 12 digits). "
-                      "0: the solver's Tolerance on every mesh.");
+                      "bottom example: same meshes, torques to 12 digits; "
+                      "prm/split-bottom.prm sets 1e-2: the same meshes, 25 "
+                      "Newton iterations against 27 and 32; looser, a cell "
+                      "whose indicator ties with the marking threshold can "
+                      "change sides). 0: the solver's Tolerance on every "
+                      "mesh.");
     prm.leave_subsection();
   }
 
