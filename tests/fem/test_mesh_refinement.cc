@@ -14,6 +14,8 @@
 
 #include <cmath>
 #include <memory>
+#include <string>
+#include <vector>
 
 using namespace granulo::fem;
 using granulo::fem::testing::read_prm;
@@ -135,18 +137,32 @@ TEST(MeshRefinement, OmegaSolveAtFixedFluidityHasNoResidualWithHangingNodes)
 // residual on the refined mesh was 54, Newton from it failed at once, and
 // the configured start from the initial guess took 80 iterations there.
 // Carried as unknown and lift apart, Newton needs 6.
+namespace
+{
+  // The split-bottom example with one adaptive cycle and @p overrides: the
+  // refined mesh must converge from the carried-over solution, in at most
+  // 8 Newton iterations.
+  void expect_refined_mesh_from_carried_over_solution(
+    const std::vector<std::string> &overrides)
+  {
+    auto with_one_cycle = overrides;
+    with_one_cycle.push_back("Mesh refinement/Type=adaptive");
+    with_one_cycle.push_back("Mesh refinement/Refinement cycles=1");
+    auto p = read_prm("prm/split-bottom.prm", with_one_cycle);
+    p.solver.verbose = false;
+    SteadySolver<2> solver(p);
+    solver.setup();
+    const SolveReport r = solver.solve();
+    ASSERT_TRUE(r.converged) << r.failure_reason;
+    ASSERT_EQ(r.mesh_cycles.size(), 2u);
+    EXPECT_TRUE(r.mesh_cycles[1].from_previous_mesh);
+    EXPECT_LE(r.mesh_cycles[1].iterations, 8u);
+  }
+} // namespace
+
 TEST(MeshRefinement, CreepingRegionTurningWithAWallSurvivesTheTransfer)
 {
-  auto p = read_prm("prm/split-bottom.prm", {"Mesh refinement/Type=adaptive",
-                                             "Mesh refinement/Refinement cycles=1"});
-  p.solver.verbose = false;
-  SteadySolver<2> solver(p);
-  solver.setup();
-  const SolveReport r = solver.solve();
-  ASSERT_TRUE(r.converged) << r.failure_reason;
-  ASSERT_EQ(r.mesh_cycles.size(), 2u);
-  EXPECT_TRUE(r.mesh_cycles[1].from_previous_mesh);
-  EXPECT_LE(r.mesh_cycles[1].iterations, 8u);
+  expect_refined_mesh_from_carried_over_solution({});
 }
 
 // Regression: the deep fill (H = 68 mm, H/R_s = 0.8) of the bundled set-up.
@@ -158,16 +174,7 @@ TEST(MeshRefinement, CreepingRegionTurningWithAWallSurvivesTheTransfer)
 // in 4.
 TEST(MeshRefinement, DeepSplitBottomFillConvergesFromTheCarriedOverSolution)
 {
-  auto p = read_prm("prm/split-bottom.prm", {"Geometry/Height=0.068",
-                                             "Mesh refinement/Refinement cycles=1"});
-  p.solver.verbose = false;
-  SteadySolver<2> solver(p);
-  solver.setup();
-  const SolveReport r = solver.solve();
-  ASSERT_TRUE(r.converged) << r.failure_reason;
-  ASSERT_EQ(r.mesh_cycles.size(), 2u);
-  EXPECT_TRUE(r.mesh_cycles[1].from_previous_mesh);
-  EXPECT_LE(r.mesh_cycles[1].iterations, 8u);
+  expect_refined_mesh_from_carried_over_solution({"Geometry/Height=0.068"});
 }
 
 // Every mesh but the last is solved to Intermediate tolerance: in fewer
