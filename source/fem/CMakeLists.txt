@@ -17,6 +17,7 @@ add_library(granulo_fem STATIC
   mumps_solver.cc
   umfpack_solver.cc
   distributed_postprocessing.cc
+  point_location.cc
   nonlinear/solve_report.cc
   nonlinear/newton.cc
   nonlinear/fluidity_predictor.cc

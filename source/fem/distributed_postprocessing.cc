@@ -7,10 +7,6 @@
 #include <deal.II/fe/fe_values.h>
 #include <deal.II/fe/mapping_q1.h>
 
-#include <deal.II/base/bounding_box.h>
-
-#include <deal.II/grid/grid_tools.h>
-
 #include <deal.II/numerics/data_out.h>
 
 #include <granulo/core/output_directory.h>
@@ -18,6 +14,7 @@
 #include <granulo/fem/derived_fields.h>
 #include <granulo/fem/distributed_postprocessing.h>
 #include <granulo/fem/distributed_problem.h>
+#include <granulo/fem/point_location.h>
 #include <granulo/fem/timing.h>
 
 #include <algorithm>
@@ -29,34 +26,9 @@ namespace granulo::fem::distributed_postprocessing
 {
   using namespace dealii;
 
-  namespace
-  {
-    /// PointValues as doubles, for MPI.
-    constexpr unsigned int n_fields = 10;
-    void pack(const PointValues &v, double *out)
-    {
-      const double fields[n_fields] = {v.coordinate, v.omega,     v.velocity,
-                                       v.g,          v.mu,        v.I,
-                                       v.P,          v.gamma_dot, v.phi,
-                                       v.mu_pointwise};
-      std::copy(fields, fields + n_fields, out);
-    }
-    PointValues unpack(const double *in)
-    {
-      PointValues v;
-      v.coordinate = in[0];
-      v.omega      = in[1];
-      v.velocity   = in[2];
-      v.g          = in[3];
-      v.mu         = in[4];
-      v.I          = in[5];
-      v.P          = in[6];
-      v.gamma_dot  = in[7];
-      v.phi        = in[8];
-      v.mu_pointwise = in[9];
-      return v;
-    }
-  } // namespace
+  using point_location::n_fields;
+  using point_location::pack;
+  using point_location::unpack;
 
   template <int dim>
   std::map<std::string, double>
@@ -102,82 +74,39 @@ namespace granulo::fem::distributed_postprocessing
     return loads;
   }
 
-
   template <int dim>
   std::vector<std::optional<PointValues>>
   point_values(const DistributedProblem<dim> &problem,
                const std::vector<Point<dim>> &points)
   {
-    const auto                  &fe   = problem.fe();
-    const auto                   comm = problem.communicator();
-    const MappingQ1<dim>         mapping;
-    const auto                   u = problem.ghosted_iterate();
-    const unsigned int           n = points.size();
-    const unsigned int n_processes = Utilities::MPI::n_mpi_processes(comm);
-    const unsigned int me          = Utilities::MPI::this_mpi_process(comm);
-    // the lowest process that holds a point (owned or ghost cell) gives
-    // its values, the others 0: a sum is then the owner's values
-    std::vector<unsigned int> holder(n, n_processes);
-    // the search of the serial point values (VectorTools::point_value),
-    // so that a point on a face is taken from the same cell; but only for
-    // a point in the bounding box of one of this process's cells (owned or
-    // ghost): deal.II's searches (also GridTools::Cache's) look through
-    // every cell before they give up on a point that another process
-    // holds (ms per point)
-    std::optional<timing::Scope> s1(std::in_place, "point values/search");
-    std::vector<BoundingBox<dim>> boxes;
-    for (const auto &cell : problem.dofs().active_cell_iterators())
-      if (!cell->is_artificial())
-        boxes.push_back(cell->bounding_box());
-    std::vector<
-      std::pair<typename DoFHandler<dim>::active_cell_iterator, Point<dim>>>
-      cells(n);
-    for (unsigned int k = 0; k < n; ++k)
-      {
-        if (std::none_of(boxes.begin(), boxes.end(), [&](const auto &box) {
-              return box.point_inside(points[k], 1e-10);
-            }))
-          continue;
-        try
-          {
-            cells[k] = GridTools::find_active_cell_around_point(
-              mapping, problem.dofs(), points[k]);
-          }
-        catch (const std::exception &)
-          {
-            continue; // not in this process's part of the mesh
-          }
-        if (cells[k].first.state() == IteratorState::valid &&
-            !cells[k].first->is_artificial())
-          holder[k] = me;
-      }
-    s1.emplace("point values/evaluate");
-    MPI_Allreduce(MPI_IN_PLACE, holder.data(), static_cast<int>(n),
-                  MPI_UNSIGNED, MPI_MIN, comm);
-    std::vector<double> values(n * n_fields, 0.);
-    CellFields<dim>     fields(problem.physics_of(), fe,
-                           problem.rigid_velocity());
+    const auto        &fe   = problem.fe();
+    const auto         comm = problem.communicator();
+    const MappingQ1<dim> mapping;
+    const auto           u = problem.ghosted_iterate();
+    std::optional<timing::Scope> scope(std::in_place, "point values/search");
+    const auto cells =
+      point_location::finest_cells_holding(problem.dofs(), points, comm);
+    scope.emplace("point values/evaluate");
+    std::vector<double>       sums(points.size() * n_fields, 0.);
+    std::vector<unsigned int> counts(points.size(), 0);
+    CellFields<dim> fields(problem.physics_of(), fe, problem.rigid_velocity());
     std::vector<PointValues> v;
-    for (unsigned int k = 0; k < n; ++k)
-      if (holder[k] == me)
+    double                   packed[n_fields];
+    for (unsigned int k = 0; k < points.size(); ++k)
+      for (const auto &c : cells[k])
         {
-          const Quadrature<dim> q(
-            GeometryInfo<dim>::project_to_unit_cell(cells[k].second));
-          FEValues<dim> fe_values(mapping, fe, q,
+          FEValues<dim> fe_values(mapping, fe, Quadrature<dim>(c.unit),
                                   update_values | update_gradients |
                                     update_quadrature_points);
-          fe_values.reinit(cells[k].first);
-          fields.evaluate(cells[k].first, fe_values, u,
-                          problem.ghosted_rigid_lift(), v);
-          pack(v[0], &values[k * n_fields]);
+          fe_values.reinit(c.cell);
+          fields.evaluate(c.cell, fe_values, u, problem.ghosted_rigid_lift(),
+                          v);
+          pack(v[0], packed);
+          for (unsigned int f = 0; f < n_fields; ++f)
+            sums[k * n_fields + f] += packed[f];
+          ++counts[k];
         }
-    MPI_Allreduce(MPI_IN_PLACE, values.data(), static_cast<int>(values.size()),
-                  MPI_DOUBLE, MPI_SUM, comm);
-    std::vector<std::optional<PointValues>> result(n);
-    for (unsigned int k = 0; k < n; ++k)
-      if (holder[k] < n_processes)
-        result[k] = unpack(&values[k * n_fields]);
-    return result;
+    return point_location::mean_over_cells(sums, counts, comm);
   }
 
   template <int dim>

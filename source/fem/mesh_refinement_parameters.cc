@@ -43,15 +43,15 @@ namespace granulo::fem
                       "omega indicator (omega relative to the wall-speed "
                       "scale) in eta^2 = eta_omega^2 + w^2 eta_lng^2, >= 0 "
                       "[-]; 0 refines on omega alone.");
-    prm.declare_entry("Intermediate tolerance", "1e-3", Patterns::Double(0., 1.),
+    prm.declare_entry("Intermediate tolerance", "1e-2", Patterns::Double(0., 1.),
                       "adaptive: Newton tolerance (the measure of Nonlinear "
                       "solver/Tolerance) of every mesh but the last, 0 to 1 "
                       "[-]; their solutions only choose the cells to refine "
                       "and start the next mesh, so converging them to round-"
                       "off costs iterations that change nothing (split-"
-                      "bottom example: same meshes, torques to 12 digits; "
-                      "prm/split-bottom.prm sets 1e-2: the same meshes, 25 "
-                      "Newton iterations against 27 and 32; looser, a cell "
+                      "bottom example at 1e-2: same meshes, torques to 15 "
+                      "digits, 25 Newton iterations against 27 at 1e-3 and "
+                      "32 at 0; looser, or on coarse meshes, a cell "
                       "whose indicator ties with the marking threshold can "
                       "change sides). 0: the solver's Tolerance on every "
                       "mesh.");

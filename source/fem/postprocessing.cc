@@ -14,6 +14,7 @@
 
 #include <granulo/core/output_directory.h>
 #include <granulo/fem/derived_fields.h>
+#include <granulo/fem/point_location.h>
 #include <granulo/fem/postprocessing.h>
 
 #include <algorithm>
@@ -69,8 +70,38 @@ namespace granulo::fem::postprocessing
   PointValues point_values(const DiscreteProblem<dim> &problem,
                            const Point<dim>           &p)
   {
-    // the cell of VectorTools::point_value
     const MappingQ1<dim> mapping;
+    CellFields<dim>      fields(problem.physics_of(), problem.fe(),
+                           problem.rigid_velocity());
+    std::vector<PointValues> values;
+    if constexpr (dim == 2)
+      {
+        // as the distributed solver does (point_location.h): the mean over
+        // the finest cells that hold the point
+        const auto cells = point_location::finest_cells_holding(
+          problem.dofs(), std::vector<Point<dim>>{p}, MPI_COMM_SELF);
+        AssertThrow(!cells[0].empty(),
+                    ExcMessage("a point of a profile lies outside the mesh"));
+        std::vector<double>       sums(point_location::n_fields, 0.);
+        std::vector<unsigned int> counts(1, cells[0].size());
+        double                    packed[point_location::n_fields];
+        for (const auto &c : cells[0])
+          {
+            FEValues<dim> fe_values(mapping, problem.fe(),
+                                    Quadrature<dim>(c.unit),
+                                    update_values | update_gradients |
+                                      update_quadrature_points);
+            fe_values.reinit(c.cell);
+            fields.evaluate(c.cell, fe_values, problem.solution(),
+                            problem.rigid_lift(), values);
+            point_location::pack(values[0], packed);
+            for (unsigned int f = 0; f < point_location::n_fields; ++f)
+              sums[f] += packed[f];
+          }
+        return *point_location::mean_over_cells(sums, counts,
+                                                MPI_COMM_SELF)[0];
+      }
+    // 1D: the cell of VectorTools::point_value
     const auto           cell_point =
       GridTools::find_active_cell_around_point(mapping, problem.dofs(), p);
     AssertThrow(cell_point.first.state() == IteratorState::valid,
@@ -81,9 +112,6 @@ namespace granulo::fem::postprocessing
                             update_values | update_gradients |
                               update_quadrature_points);
     fe_values.reinit(cell_point.first);
-    CellFields<dim> fields(problem.physics_of(), problem.fe(),
-                           problem.rigid_velocity());
-    std::vector<PointValues> values;
     fields.evaluate(cell_point.first, fe_values, problem.solution(),
                     problem.rigid_lift(), values);
     return values[0];

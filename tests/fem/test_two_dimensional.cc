@@ -357,3 +357,64 @@ TEST(TwoDimensional, ContinuationPredictsTheFluidityForPsiRowsOnly)
   EXPECT_GE(linear.continuation_stages.size(), 2u);
   EXPECT_GT(linear_solves, 0u);
 }
+
+// A point of a profile on a face is evaluated in every finest cell that
+// holds it, and the cell fields (mu, I, gamma_dot, which jump across faces)
+// are their mean (point_location.h); before, the cell was whichever a search
+// met first, which differs between serial runs and MPI ranks (mu 2.6e-3
+// apart at a mid-height point of this coarse adaptive thesis cell). The
+// profiles' radii are those of the top profile, which include the radii of
+// the cells' vertical faces: such a point is held by the cells left and
+// right of the face, or (across a refinement boundary) by finer cells on
+// one side only. So each value there must be the mean of the values just
+// left and just right (evaluated in one cell each), or one of the two, and
+// the mean at most of the faces, where the two differ.
+TEST(TwoDimensional, PointOnAFaceTakesTheMeanOfTheFinestCellsThatHoldIt)
+{
+  auto p = read_prm("prm/thesis-cell.prm",
+                    {"Discretization/Number of cells=12",
+                     "Discretization/Number of cells along z=6",
+                     "Mesh refinement/Type=adaptive",
+                     "Mesh refinement/Refinement cycles=2"});
+  SteadySolver<2> solver(p);
+  solver.setup();
+  ASSERT_TRUE(solver.solve().converged);
+  // off the horizontal mesh lines (multiples of H / 24)
+  const double z = 0.37 * p.geometry.height;
+  std::set<double> radii;
+  for (const auto &v : solver.profile())
+    if (v.coordinate > p.geometry.inner_radius &&
+        v.coordinate < p.geometry.outer_radius)
+      radii.insert(v.coordinate);
+  double largest_mu = 0., largest_omega = 0.;
+  for (const double r : radii)
+    {
+      const auto v  = solver.point_values(dealii::Point<2>(r, z));
+      largest_mu    = std::max(largest_mu, v.mu);
+      largest_omega = std::max(largest_omega, std::abs(v.omega));
+    }
+  const double tol = 1e-6 * largest_mu;
+  unsigned int means = 0, one_sides = 0;
+  for (const double r : radii)
+    {
+      const double eps   = 1e-9 * r;
+      const auto   on    = solver.point_values(dealii::Point<2>(r, z));
+      const auto   left  = solver.point_values(dealii::Point<2>(r - eps, z));
+      const auto   right = solver.point_values(dealii::Point<2>(r + eps, z));
+      EXPECT_NEAR(on.omega, left.omega, 1e-6 * largest_omega); // continuous
+      if (std::abs(left.mu - right.mu) < 10 * tol)
+        continue;
+      const bool mean = std::abs(on.mu - 0.5 * (left.mu + right.mu)) < tol;
+      const bool one_side = std::abs(on.mu - left.mu) < tol ||
+                            std::abs(on.mu - right.mu) < tol;
+      EXPECT_TRUE(mean || one_side)
+        << "r = " << r << ": mu " << on.mu << ", left " << left.mu
+        << ", right " << right.mu;
+      means += mean;
+      one_sides += one_side && !mean;
+    }
+  EXPECT_GT(means, 10u);
+  EXPECT_GT(means, 2 * one_sides);
+  std::cout << radii.size() << " radii; faces with a jump of mu: " << means
+            << " means, " << one_sides << " finer side only" << std::endl;
+}

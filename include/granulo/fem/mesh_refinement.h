@@ -36,7 +36,7 @@ namespace granulo::fem
     unsigned int max_cells           = 20000;
     double       fluidity_weight     = 1.;
     /// Tolerance of every mesh but the last (0: the solver's Tolerance).
-    double       intermediate_tolerance = 1e-3;
+    double       intermediate_tolerance = 1e-2;
 
     bool adaptive() const { return type == Type::adaptive; }
 
