@@ -234,6 +234,86 @@ namespace granulo::fem
   }
 
   template <int dim>
+  bool DiscreteProblemBase<dim>::set_local_initial_guess()
+  {
+    if (dim != 2 || !nonlocal())
+      return false;
+    set_initial_guess();
+    const timing::Scope scope("initial guess");
+    // ln g of the local rheology that carries the shear rate of the
+    // Newtonian omega: g = gamma_dot / mu(I), I = gamma_dot / C(P), with
+    // gamma_dot and P cell means (s-weighted), floored 3 e-folds below the
+    // uniform ln g (the rigid and creeping regions, where gamma_dot -> 0;
+    // floors of 2 - 8 e-folds give the same iterations on the split-bottom
+    // example), and at a dof the mean over the cells around it (owned and
+    // ghost cells: the same on any partition); then omega again at that g.
+    const double uniform_log_g = [&] {
+      for (unsigned int i = 0; i < current.size(); ++i)
+        if (is_log_fluidity(i))
+          return current[i];
+      return 0.;
+    }();
+    const double         floor    = 3.;
+    const VectorType     relative = relative_solution();
+    const RelevantValues omega_values = relevant_values(relative);
+    const QGauss<dim>    quadrature(finite_element->degree + 1);
+    FEValues<dim>        fe_values(*finite_element, quadrature,
+                            update_gradients | update_quadrature_points |
+                              update_JxW_values);
+    const unsigned int   n_dofs = finite_element->n_dofs_per_cell();
+    std::vector<types::global_dof_index> dofs(n_dofs);
+    VectorType sum(current.size()), count(current.size());
+    for (const auto &cell : dof_handler.active_cell_iterators())
+      {
+        if (!cell->is_locally_owned() && !cell->is_ghost())
+          continue;
+        fe_values.reinit(cell);
+        cell->get_dof_indices(dofs);
+        double rate = 0, volume = 0, P = 0;
+        for (unsigned int q = 0; q < quadrature.size(); ++q)
+          {
+            Tensor<1, dim> grad;
+            for (unsigned int j = 0; j < n_dofs; ++j)
+              if (finite_element->system_to_component_index(j).first ==
+                  omega_component)
+                grad += omega_values(dofs[j]) * fe_values.shape_grad(j, q);
+            const Point<dim> &x  = fe_values.quadrature_point(q);
+            const double      s  = physics.radial_weight(x);
+            const double      dV = s * fe_values.JxW(q);
+            rate += s * grad.norm() * dV;
+            P += physics.pressure(x) * dV;
+            volume += dV;
+          }
+        rate /= volume;
+        P /= volume;
+        const double C = params.rheology.inverse_time_scale(P);
+        const double I = std::max(rate / C, 1e-300);
+        const double log_g =
+          std::max(std::log(std::max(C * I / params.rheology.mu_of_I(I),
+                                     1e-300)),
+                   uniform_log_g - floor);
+        for (unsigned int j = 0; j < n_dofs; ++j)
+          if (finite_element->system_to_component_index(j).first ==
+                h_component &&
+              locally_owned.is_element(dofs[j]))
+            {
+              sum[local_index(dofs[j])] += log_g;
+              count[local_index(dofs[j])] += 1;
+            }
+      }
+    for (unsigned int i = 0; i < current.size(); ++i)
+      if (is_log_fluidity(i) && count[i] > 0)
+        current[i] = sum[i] / count[i];
+    distribute_hanging_nodes(current);
+    VectorType delta(current.size()), R(current.size());
+    assemble_jacobian(current, Frozen::log_fluidity, R, nullptr, false);
+    if (solve_linearised(Frozen::log_fluidity, R, delta))
+      current -= delta;
+    recentre();
+    return true;
+  }
+
+  template <int dim>
   template <typename VectorTypeWithGhosts>
   std::pair<double, double> DiscreteProblemBase<dim>::shear_rate_integrals(
     const VectorTypeWithGhosts &u) const

@@ -388,6 +388,16 @@ namespace granulo::fem
       "3-5 speed evaluations, 6-10 linear solves). If it fails, or is off, "
       "Newton uses continuation in A and in the wall speed from the uniform "
       "initial guess. Applies to both methods.");
+    prm.declare_entry(
+      "Local start", "true", Bool(),
+      "2D non-local model, Newton: where the continuation would raise the "
+      "wall speeds (slow walls: the initial guess's mean inertial number "
+      "below 1e-3), first run Newton at the requested A and speeds from ln "
+      "g of the local rheology at the shear rate of the Newtonian omega "
+      "(floored 3 e-folds below the uniform ln g), if that start's scaled "
+      "residual is at most 4; if Newton stalls from it, the continuation "
+      "from the uniform initial guess (the iterations spent count). false: "
+      "the continuation only.");
     prm.leave_subsection();
   }
 
@@ -402,6 +412,7 @@ namespace granulo::fem
     line_search    = prm.get_bool("Line search");
     verbose        = prm.get_bool("Verbose");
     shooting       = prm.get_bool("Stress level shooting");
+    local_start    = prm.get_bool("Local start");
     {
       const std::string t = prm.get("Omega solve in line search");
       omega_solve_in_line_search = t == "true"  ? Switch::on :

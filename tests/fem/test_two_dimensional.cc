@@ -358,6 +358,44 @@ TEST(TwoDimensional, ContinuationPredictsTheFluidityForPsiRowsOnly)
   EXPECT_GT(linear_solves, 0u);
 }
 
+// The local start (Nonlinear solver/Local start, continuation.cc): on the
+// split-bottom cell with slow walls, Newton at the requested A from ln g of
+// the local rheology at the Newtonian shear rate converges in one stage, in
+// fewer iterations than the continuation in A and the wall speeds from the
+// uniform guess (fixed 20 x 15 cells: 20 against 33), to the same discrete
+// solution: the continuation's torques are the reference.
+TEST(TwoDimensional, LocalStartConvergesToTheContinuationsSolutionInFewerIterations)
+{
+  auto solve = [](const bool local_start) {
+    auto p = read_prm("prm/split-bottom.prm",
+                      {"Mesh refinement/Type=fixed",
+                       "Discretization/Number of cells=20",
+                       "Discretization/Number of cells along z=15",
+                       std::string("Nonlinear solver/Local start=") +
+                         (local_start ? "true" : "false")});
+    SteadySolver<2> solver(p);
+    solver.setup();
+    const SolveReport report = solver.solve();
+    return std::make_pair(report, solver.wall_loads());
+  };
+  const auto [local, local_torques]       = solve(true);
+  const auto [continued, continued_torques] = solve(false);
+  ASSERT_TRUE(local.converged) << local.failure_reason;
+  ASSERT_TRUE(continued.converged) << continued.failure_reason;
+  EXPECT_EQ(local.continuation_stages.size(), 1u);
+  EXPECT_GE(continued.continuation_stages.size(), 2u);
+  EXPECT_LE(local.iterations, 22u);
+  EXPECT_GE(continued.iterations, local.iterations + 10);
+  ASSERT_EQ(local_torques.size(), 4u);
+  ASSERT_EQ(continued_torques.size(), 4u);
+  double largest = 0;
+  for (const auto &l : continued_torques)
+    largest = std::max(largest, std::abs(l.second));
+  for (const auto &l : continued_torques)
+    EXPECT_NEAR(local_torques.at(l.first), l.second, 1e-10 * largest)
+      << l.first;
+}
+
 // A point of a profile on a face is evaluated in every finest cell that
 // holds it, and the cell fields (mu, I, gamma_dot, which jump across faces)
 // are their mean (point_location.h); before, the cell was whichever a search

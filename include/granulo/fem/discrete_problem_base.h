@@ -82,6 +82,7 @@ namespace granulo::fem
     void   set_speed_factor(double f) override;
     void   rescale_speeds(double new_factor, double ratio) override;
     void   set_initial_guess() override;
+    bool   set_local_initial_guess() override;
     double velocity_scale() const override { return wall_speed_scale; }
     void   set_velocity_scale(const double s) override { wall_speed_scale = s; }
     double initial_inertial_number() const override { return initial_I; }

@@ -110,6 +110,10 @@ namespace granulo::fem
     virtual void rescale_speeds(double new_factor, double ratio) = 0;
     /// The uniform initial guess at the current speed factor.
     virtual void set_initial_guess() = 0;
+    /// The initial guess with ln g from the local rheology at the shear
+    /// rate of its omega (DiscreteProblemBase: 2D non-local model); false,
+    /// and nothing done, where there is none.
+    virtual bool set_local_initial_guess() { return false; }
     /// Wall-speed scale (for the merit) of the current iterate; settable
     /// so a restart can restore it.
     virtual double velocity_scale() const          = 0;

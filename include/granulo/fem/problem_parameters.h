@@ -158,6 +158,9 @@ namespace granulo::fem
     bool         verbose        = true;
     /// 1D non-local model: start from the stress-level shooting state.
     bool         shooting       = true;
+    /// 2D non-local model: Newton at the requested A and wall speeds from
+    /// the local-rheology start first (continuation::solve_nonlocal).
+    bool         local_start    = true;
     /// Non-local Newton: omega re-solved at each line-search trial;
     /// automatic: in 2D only.
     enum class Switch

@@ -41,6 +41,62 @@ namespace granulo::fem::continuation
     if (A_start == A_target && std::abs(std::log(speed_start)) < 1e-12)
       return newton::iterate(problem, solver.tolerance, solver.max_iterations);
 
+    // First, where the path would start by raising the wall speeds (slow
+    // walls: the initial guess's mean inertial number below 1e-3): Newton
+    // at the requested A and speeds from ln g of the local rheology at the
+    // Newtonian shear rate (set_local_initial_guess), if that start's
+    // scaled residual is at most 4. On the split-bottom example 9
+    // iterations on the start mesh against 17 for the two-stage
+    // continuation from the uniform guess (and 20 for Newton from the
+    // uniform guess at A): the continuation's first stage spends its steps
+    // raising ln g by ~0.45 e-folds each towards g_loc in the sheared band,
+    // which this start already has. The gates, measured: the start's
+    // residual is 0.15 - 3.3 where Newton from it converges (fill heights
+    // 30 - 68 mm, A = 0.3 - 5, walls at 1e-2 rad/s, the fixed 20 x 15
+    // cell), 6.2 and 40 on the coarse cell at A = 0.1 (d = 1 mm) and at A =
+    // 0.05, where it wanders (residual 411 after 150 iterations); at 1 and
+    // 10 rad/s (speeds kept or lowered) it converges in 48 - 92 iterations
+    // or stalls (54 iterations, then the continuation: 220 against 166).
+    SolveReport total;
+    if (solver.local_start && speed_start > 1. + 1e-12)
+      {
+        problem.set_speed_factor(1.);
+        problem.set_amplitude(A_target);
+        if (problem.set_local_initial_guess())
+          {
+            VectorType R(problem.solution().size());
+            problem.assemble_jacobian(problem.solution(), Frozen::none, R);
+            const double start_norm =
+              problem.residual_norm(R, problem.solution());
+            if (problem.verbose())
+              std::cout << "  local start: A = " << std::defaultfloat
+                        << std::setprecision(4) << A_target
+                        << ", wall speeds x 1, residual " << std::scientific
+                        << std::setprecision(3) << start_norm
+                        << (start_norm > 4. ? ": not used" : "")
+                        << std::endl;
+            if (start_norm <= 4.)
+              {
+                SolveReport direct =
+                  newton::iterate(problem, solver.tolerance,
+                                  std::min(solver.max_iterations, 100u), true);
+                append_stage(total, direct);
+                if (direct.converged)
+                  {
+                    total.converged = true;
+                    total.continuation_stages.push_back(A_target);
+                    return total;
+                  }
+                if (problem.verbose())
+                  std::cout << "  Newton from the local start failed ("
+                            << direct.failure_reason
+                            << "); continuation from the initial guess"
+                            << std::endl;
+              }
+            problem.set_amplitude(A_target);
+          }
+      }
+
     auto set_amplitude = [&](const double t_new) {
       problem.set_amplitude(A_start * std::pow(A_target / A_start, t_new));
     };
@@ -59,7 +115,6 @@ namespace granulo::fem::continuation
     problem.save(initial_guess);
     const double     start_velocity_scale = problem.velocity_scale();
 
-    SolveReport    total;
     unsigned int   smoother_starts = 0;
     // The first step tries the whole path at once (from the converged
     // start, with the predictors this is often enough).
