@@ -79,34 +79,22 @@ namespace granulo::fem::distributed_postprocessing
   point_values(const DistributedProblem<dim> &problem,
                const std::vector<Point<dim>> &points)
   {
-    const auto        &fe   = problem.fe();
-    const auto         comm = problem.communicator();
+    const timing::Scope  scope("point values");
     const MappingQ1<dim> mapping;
     const auto           u = problem.ghosted_iterate();
-    std::optional<timing::Scope> scope(std::in_place, "point values/search");
-    const auto cells =
-      point_location::finest_cells_holding(problem.dofs(), points, comm);
-    scope.emplace("point values/evaluate");
-    std::vector<double>       sums(points.size() * n_fields, 0.);
-    std::vector<unsigned int> counts(points.size(), 0);
-    CellFields<dim> fields(problem.physics_of(), fe, problem.rigid_velocity());
+    CellFields<dim> fields(problem.physics_of(), problem.fe(),
+                           problem.rigid_velocity());
     std::vector<PointValues> v;
-    double                   packed[n_fields];
-    for (unsigned int k = 0; k < points.size(); ++k)
-      for (const auto &c : cells[k])
-        {
-          FEValues<dim> fe_values(mapping, fe, Quadrature<dim>(c.unit),
-                                  update_values | update_gradients |
-                                    update_quadrature_points);
-          fe_values.reinit(c.cell);
-          fields.evaluate(c.cell, fe_values, u, problem.ghosted_rigid_lift(),
-                          v);
-          pack(v[0], packed);
-          for (unsigned int f = 0; f < n_fields; ++f)
-            sums[k * n_fields + f] += packed[f];
-          ++counts[k];
-        }
-    return point_location::mean_over_cells(sums, counts, comm);
+    return point_location::mean_over_finest_cells<dim>(
+      problem.dofs(), points, problem.communicator(),
+      [&](const point_location::CellPoint<dim> &c) {
+        FEValues<dim> fe_values(mapping, problem.fe(), Quadrature<dim>(c.unit),
+                                update_values | update_gradients |
+                                  update_quadrature_points);
+        fe_values.reinit(c.cell);
+        fields.evaluate(c.cell, fe_values, u, problem.ghosted_rigid_lift(), v);
+        return v[0];
+      });
   }
 
   template <int dim>

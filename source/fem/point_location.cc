@@ -81,15 +81,30 @@ namespace granulo::fem::point_location
     return found;
   }
 
-  std::vector<std::optional<PointValues>>
-  mean_over_cells(std::vector<double>       &sums,
-                  std::vector<unsigned int> &counts,
-                  const MPI_Comm             communicator)
+  template <int dim>
+  std::vector<std::optional<PointValues>> mean_over_finest_cells(
+    const DoFHandler<dim>                                  &dof_handler,
+    const std::vector<Point<dim>>                          &points,
+    const MPI_Comm                                          communicator,
+    const std::function<PointValues(const CellPoint<dim> &)> &evaluate)
   {
+    const auto cells = finest_cells_holding(dof_handler, points, communicator);
+    const unsigned int        n = points.size();
+    std::vector<double>       sums(n * n_fields, 0.);
+    std::vector<unsigned int> counts(n, 0);
+    double                    packed[n_fields];
+    for (unsigned int k = 0; k < n; ++k)
+      for (const auto &c : cells[k])
+        {
+          pack(evaluate(c), packed);
+          for (unsigned int f = 0; f < n_fields; ++f)
+            sums[k * n_fields + f] += packed[f];
+          ++counts[k];
+        }
     Utilities::MPI::sum(sums, communicator, sums);
     Utilities::MPI::sum(counts, communicator, counts);
-    std::vector<std::optional<PointValues>> result(counts.size());
-    for (unsigned int k = 0; k < counts.size(); ++k)
+    std::vector<std::optional<PointValues>> result(n);
+    for (unsigned int k = 0; k < n; ++k)
       if (counts[k] > 0)
         {
           for (unsigned int f = 0; f < n_fields; ++f)
@@ -105,4 +120,10 @@ namespace granulo::fem::point_location
   template std::vector<std::vector<CellPoint<2>>>
   finest_cells_holding(const DoFHandler<2> &, const std::vector<Point<2>> &,
                        MPI_Comm);
+  template std::vector<std::optional<PointValues>> mean_over_finest_cells(
+    const DoFHandler<1> &, const std::vector<Point<1>> &, MPI_Comm,
+    const std::function<PointValues(const CellPoint<1> &)> &);
+  template std::vector<std::optional<PointValues>> mean_over_finest_cells(
+    const DoFHandler<2> &, const std::vector<Point<2>> &, MPI_Comm,
+    const std::function<PointValues(const CellPoint<2> &)> &);
 } // namespace granulo::fem::point_location

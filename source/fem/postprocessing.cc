@@ -78,15 +78,9 @@ namespace granulo::fem::postprocessing
       {
         // as the distributed solver does (point_location.h): the mean over
         // the finest cells that hold the point
-        const auto cells = point_location::finest_cells_holding(
-          problem.dofs(), std::vector<Point<dim>>{p}, MPI_COMM_SELF);
-        AssertThrow(!cells[0].empty(),
-                    ExcMessage("a point of a profile lies outside the mesh"));
-        std::vector<double>       sums(point_location::n_fields, 0.);
-        std::vector<unsigned int> counts(1, cells[0].size());
-        double                    packed[point_location::n_fields];
-        for (const auto &c : cells[0])
-          {
+        const auto mean = point_location::mean_over_finest_cells<dim>(
+          problem.dofs(), std::vector<Point<dim>>{p}, MPI_COMM_SELF,
+          [&](const point_location::CellPoint<dim> &c) {
             FEValues<dim> fe_values(mapping, problem.fe(),
                                     Quadrature<dim>(c.unit),
                                     update_values | update_gradients |
@@ -94,12 +88,11 @@ namespace granulo::fem::postprocessing
             fe_values.reinit(c.cell);
             fields.evaluate(c.cell, fe_values, problem.solution(),
                             problem.rigid_lift(), values);
-            point_location::pack(values[0], packed);
-            for (unsigned int f = 0; f < point_location::n_fields; ++f)
-              sums[f] += packed[f];
-          }
-        return *point_location::mean_over_cells(sums, counts,
-                                                MPI_COMM_SELF)[0];
+            return values[0];
+          });
+        AssertThrow(mean[0].has_value(),
+                    ExcMessage("a point of a profile lies outside the mesh"));
+        return *mean[0];
       }
     // 1D: the cell of VectorTools::point_value
     const auto           cell_point =

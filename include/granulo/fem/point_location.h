@@ -8,6 +8,7 @@
 
 #include <granulo/fem/physics.h>
 
+#include <functional>
 #include <optional>
 #include <vector>
 
@@ -42,17 +43,20 @@ namespace granulo::fem::point_location
   /// outside the mesh or held by other processes' cells only).
   template <int dim>
   std::vector<std::vector<CellPoint<dim>>>
-  finest_cells_holding(const dealii::DoFHandler<dim>     &dof_handler,
+  finest_cells_holding(const dealii::DoFHandler<dim>         &dof_handler,
                        const std::vector<dealii::Point<dim>> &points,
-                       MPI_Comm                           communicator);
+                       MPI_Comm                               communicator);
 
-  /// The mean over @p communicator of the values packed into @p sums
-  /// (n_fields per point, each the sum over this process's cells) and
-  /// counted in @p counts; a point counted nowhere is empty.
-  std::vector<std::optional<PointValues>>
-  mean_over_cells(std::vector<double>       &sums,
-                  std::vector<unsigned int> &counts,
-                  MPI_Comm                   communicator);
+  /// For each point, the mean of @p evaluate over the finest cells that
+  /// hold it (finest_cells_holding), over all processes of
+  /// @p communicator; empty for a point outside the mesh. @p evaluate is
+  /// called for this process's cells only.
+  template <int dim>
+  std::vector<std::optional<PointValues>> mean_over_finest_cells(
+    const dealii::DoFHandler<dim>                          &dof_handler,
+    const std::vector<dealii::Point<dim>>                  &points,
+    MPI_Comm                                                communicator,
+    const std::function<PointValues(const CellPoint<dim> &)> &evaluate);
 } // namespace granulo::fem::point_location
 
 #endif
