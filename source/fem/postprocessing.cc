@@ -74,6 +74,15 @@ namespace granulo::fem::postprocessing
     CellFields<dim>      fields(problem.physics_of(), problem.fe(),
                            problem.rigid_velocity());
     std::vector<PointValues> values;
+    const auto evaluate_at = [&](const auto &cell, const Point<dim> &unit) {
+      FEValues<dim> fe_values(mapping, problem.fe(), Quadrature<dim>(unit),
+                              update_values | update_gradients |
+                                update_quadrature_points);
+      fe_values.reinit(cell);
+      fields.evaluate(cell, fe_values, problem.solution(),
+                      problem.rigid_lift(), values);
+      return values[0];
+    };
     if constexpr (dim == 2)
       {
         // as the distributed solver does (point_location.h): the mean over
@@ -81,33 +90,19 @@ namespace granulo::fem::postprocessing
         const auto mean = point_location::mean_over_finest_cells<dim>(
           problem.dofs(), std::vector<Point<dim>>{p}, MPI_COMM_SELF,
           [&](const point_location::CellPoint<dim> &c) {
-            FEValues<dim> fe_values(mapping, problem.fe(),
-                                    Quadrature<dim>(c.unit),
-                                    update_values | update_gradients |
-                                      update_quadrature_points);
-            fe_values.reinit(c.cell);
-            fields.evaluate(c.cell, fe_values, problem.solution(),
-                            problem.rigid_lift(), values);
-            return values[0];
+            return evaluate_at(c.cell, c.unit);
           });
         AssertThrow(mean[0].has_value(),
                     ExcMessage("a point of a profile lies outside the mesh"));
         return *mean[0];
       }
     // 1D: the cell of VectorTools::point_value
-    const auto           cell_point =
+    const auto cell_point =
       GridTools::find_active_cell_around_point(mapping, problem.dofs(), p);
     AssertThrow(cell_point.first.state() == IteratorState::valid,
                 ExcMessage("a point of a profile lies outside the mesh"));
-    const Quadrature<dim> q(
-      GeometryInfo<dim>::project_to_unit_cell(cell_point.second));
-    FEValues<dim> fe_values(mapping, problem.fe(), q,
-                            update_values | update_gradients |
-                              update_quadrature_points);
-    fe_values.reinit(cell_point.first);
-    fields.evaluate(cell_point.first, fe_values, problem.solution(),
-                    problem.rigid_lift(), values);
-    return values[0];
+    return evaluate_at(cell_point.first, GeometryInfo<dim>::project_to_unit_cell(
+                                           cell_point.second));
   }
 
   template <int dim>
