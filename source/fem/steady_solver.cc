@@ -48,10 +48,6 @@ namespace granulo::fem
     {
       return static_cast<DistributedProblem<2> &>(p);
     }
-    const DistributedProblem<2> &as_distributed(const NonlinearProblem &p)
-    {
-      return static_cast<const DistributedProblem<2> &>(p);
-    }
   } // namespace
 
   template <int dim>

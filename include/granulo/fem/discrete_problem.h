@@ -87,7 +87,6 @@ namespace granulo::fem
     typename DiscreteProblemBase<dim>::RelevantValues
            relevant_values(const VectorType &owned) const override;
     double sum_over_processes(const double x) const override { return x; }
-    std::pair<double, double> initial_shear_rate_integrals() const override;
 
   private:
     using MeshHolder<dealii::Triangulation<dim>>::triangulation;
