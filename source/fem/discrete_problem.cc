@@ -150,6 +150,15 @@ namespace granulo::fem
     const timing::Scope scope("refinement/refine and transfer");
     SolutionTransfer<dim, VectorType> transfer(dof_handler);
     triangulation.prepare_coarsening_and_refinement();
+    last_refined.clear();
+    last_coarsened.clear();
+    for (const auto &cell : triangulation.active_cell_iterators())
+      if (cell->refine_flag_set())
+        last_refined.push_back(cell->id());
+      else if (cell->coarsen_flag_set() &&
+               (last_coarsened.empty() ||
+                last_coarsened.back() != cell->parent()->id()))
+        last_coarsened.push_back(cell->parent()->id());
     // the unknown and its lift apart (adopt_transferred_iterate)
     std::vector<VectorType> old = {current};
     if (this->use_rigid_lift)
@@ -165,6 +174,28 @@ namespace granulo::fem
       current = fresh[0];
     apply_boundary_values(current);
     recentre();
+  }
+
+  template <int dim>
+  bool DiscreteProblem<dim>::undo_last_refinement()
+  {
+    if (last_refined.empty() && last_coarsened.empty())
+      return false;
+    for (const auto &cell : triangulation.active_cell_iterators())
+      cell->clear_refine_flag(), cell->clear_coarsen_flag();
+    for (const auto &id : last_refined)
+      {
+        const auto cell = triangulation.create_cell_iterator(id);
+        for (unsigned int c = 0; c < cell->n_children(); ++c)
+          cell->child(c)->set_coarsen_flag();
+      }
+    for (const auto &id : last_coarsened)
+      triangulation.create_cell_iterator(id)->set_refine_flag();
+    refine_marked_cells();
+    // a second undo would redo the refinement
+    last_refined.clear();
+    last_coarsened.clear();
+    return true;
   }
 
   template <int dim>

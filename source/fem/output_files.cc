@@ -147,6 +147,8 @@ namespace granulo::fem::output_files
              {"from_previous_mesh", c.from_previous_mesh},
              {"tolerance", c.tolerance},
              {"wall_time_s", c.wall_time_s}});
+        if (!report.refinement_stopped.empty())
+          mesh["refinement_stopped"] = report.refinement_stopped;
         summary["mesh"] = mesh;
         summary["junction_ramp_width_m"] =
           p.boundary.junction_ramp_width * p.material.grain_diameter;

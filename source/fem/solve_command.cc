@@ -229,6 +229,8 @@ namespace granulo::fem
                 << report.wall_time_s << " s; results in "
                 << (staged ? staged->target() : p.output_directory)
                 << std::endl;
+      if (!report.refinement_stopped.empty())
+        std::cout << "  note: " << report.refinement_stopped << std::endl;
       for (const auto &l : loads)
         std::cout << "  " << (axisymmetric ? "torque" : "wall shear stress")
                   << " on " << l.first << " wall: " << std::setprecision(8)

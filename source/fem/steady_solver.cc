@@ -246,6 +246,10 @@ namespace granulo::fem
                     << " cells, " << n_dofs() << " unknowns" << std::endl;
         Timer cycle_timer;
         reset_linear_solves();
+        // the solution of the mesh before, as carried over (for a return to
+        // that mesh if this one does not converge)
+        NonlinearProblem::VectorType carried_over;
+        nl.save(carried_over);
         // omega first, at the carried-over ln g (one linear solve: the
         // omega equation is linear in omega at fixed g). The transfer
         // leaves an omega residual of 10-34 in the scaled measure on the
@@ -280,6 +284,68 @@ namespace granulo::fem
             r       = solve_on_current_mesh(tolerance);
             carried = false;
             linear_solves += r.linear_solves;
+          }
+        if (!r.converged && problem)
+          {
+            // A refined mesh on which neither start converges ends the
+            // refinement: back to the mesh before (its solution comes back
+            // exactly), which is the last and goes on to the final
+            // tolerance. At A = 0.05 (thin layers ~ A d = 15 um, unresolved
+            // by cells of 0.5 - 1 mm) the first refined mesh of the
+            // split-bottom example has no path below A = 0.088 (the
+            // continuation stalls there from the initial guess and from
+            // the start mesh's converged stages carried over), while the
+            // start mesh converges.
+            append_stage(total, r);
+            const std::string why = r.failure_reason;
+            nl.restore(carried_over);
+            if (problem->undo_last_refinement())
+              {
+                if (nl.verbose())
+                  std::cout << "  refinement cycle " << cycle + 1
+                            << " did not converge (" << why
+                            << "): back to the mesh before, " << n_cells()
+                            << " cells, " << n_dofs()
+                            << " unknowns, the last" << std::endl;
+                tolerance = final_tolerance;
+                reset_linear_solves();
+                r = newton::iterate(nl, final_tolerance,
+                                    std::min(sp.max_iterations, 30u), true);
+                linear_solves += nl.linear_solves();
+                unsigned int iterations_back = r.iterations;
+                if (!r.converged)
+                  {
+                    // Newton from a state converged to the intermediate
+                    // tolerance can stall short of the final one (A = 0.05:
+                    // at 2.1e-3 from 1e-2): that mesh's configured
+                    // strategy again, to the final tolerance
+                    if (nl.verbose())
+                      std::cout << "  Newton on it failed (" << r.failure_reason
+                                << "); the configured strategy from the "
+                                   "initial guess"
+                                << std::endl;
+                    append_stage(total, r);
+                    nl.set_initial_guess();
+                    r = solve_on_current_mesh(final_tolerance);
+                    linear_solves += r.linear_solves;
+                    iterations_back += r.iterations;
+                  }
+                append_stage(total, r);
+                total.converged      = r.converged;
+                total.failure_reason = r.failure_reason;
+                total.refinement_stopped =
+                  "refinement cycle " + std::to_string(cycle + 1) +
+                  " did not converge (" + why +
+                  "): the mesh before it is the last";
+                auto &last = total.mesh_cycles.back();
+                last.iterations += iterations_back;
+                last.tolerance   = final_tolerance;
+                last.wall_time_s += cycle_timer.wall_time();
+                break;
+              }
+            total.converged      = false;
+            total.failure_reason = why;
+            break;
           }
         append_stage(total, r);
         total.converged      = r.converged;

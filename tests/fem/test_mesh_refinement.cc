@@ -289,3 +289,126 @@ TEST(MeshRefinement, TheMeshTheCellBudgetStopsOnIsConvergedFully)
     }
   EXPECT_LT(std::abs(sum) / largest, 1e-9);
 }
+
+// A refined mesh on which the problem does not converge is undone
+// (SteadySolver::solve_adaptively goes back to the mesh before): the undo
+// must give back that mesh, and an iterate carried over by a refinement
+// that coarsened nothing exactly (the coarse space is a subspace of the
+// fine one; where cells were coarsened the iterate was restricted, so
+// only the mesh is checked there).
+TEST(MeshRefinement, UndoingARefinementGivesBackTheMeshAndTheIterate)
+{
+  auto p = read_prm("prm/thesis-cell.prm",
+                    {"Discretization/Number of cells=12",
+                     "Discretization/Number of cells along z=6",
+                     "Mesh refinement/Type=adaptive"});
+  p.solver.verbose = false;
+  const auto         scene = make_scene<2>(p);
+  Physics<2>         physics(p);
+  DiscreteProblem<2> problem(p, physics, *scene);
+  problem.setup();
+  EXPECT_FALSE(problem.undo_last_refinement()); // nothing to undo
+  const auto refine_where = [&](const auto &inside) {
+    for (const auto &cell : problem.mesh().active_cell_iterators())
+      if (inside(cell->center()))
+        cell->set_refine_flag();
+    problem.refine_marked_cells();
+  };
+  refine_where([](const auto &c) { return c[0] < 0.09; });
+  problem.set_initial_guess();
+  auto &u = problem.solution();
+  for (unsigned int i = 0; i < u.size(); ++i)
+    if (problem.is_log_fluidity(i))
+      u[i] += std::sin(0.37 * i);
+  // through a transfer that changes no cell: the hanging nodes conforming,
+  // so that the iterate is a function of the finite-element space
+  problem.refine_marked_cells();
+  const auto         before = problem.relative_solution();
+  const unsigned int cells  = problem.mesh().n_active_cells();
+  const unsigned int n_dofs = problem.dofs().n_dofs();
+
+  // refining only: the iterate comes back exactly
+  refine_where([](const auto &c) { return c[1] < 0.004; });
+  ASSERT_GT(problem.mesh().n_active_cells(), cells);
+  ASSERT_TRUE(problem.undo_last_refinement());
+  EXPECT_FALSE(problem.undo_last_refinement()); // undone once only
+  ASSERT_EQ(problem.mesh().n_active_cells(), cells);
+  ASSERT_EQ(problem.dofs().n_dofs(), n_dofs);
+  const auto after   = problem.relative_solution();
+  double     largest = 0;
+  for (unsigned int i = 0; i < after.size(); ++i)
+    largest = std::max(largest, std::abs(before[i]));
+  for (unsigned int i = 0; i < after.size(); ++i)
+    ASSERT_NEAR(after[i], before[i], 1e-12 * largest) << "unknown " << i;
+
+  // refining some cells and coarsening others: the mesh comes back
+  unsigned int coarsened = 0;
+  for (const auto &cell : problem.mesh().active_cell_iterators())
+    if (cell->center()[1] < 0.004 && cell->center()[0] > 0.09)
+      cell->set_refine_flag();
+    else if (cell->level() > 0 && cell->center()[0] < 0.075)
+      cell->set_coarsen_flag(), ++coarsened;
+  ASSERT_GT(coarsened, 0u);
+  const unsigned int coarse_cells = problem.mesh().n_active_cells(0);
+  problem.refine_marked_cells();
+  ASSERT_GT(problem.mesh().n_active_cells(0), coarse_cells); // coarsened
+  ASSERT_TRUE(problem.undo_last_refinement());
+  EXPECT_EQ(problem.mesh().n_active_cells(), cells);
+  EXPECT_EQ(problem.dofs().n_dofs(), n_dofs);
+}
+
+// A refined mesh on which neither start converges ends the refinement: the
+// mesh before it is the last, solved to the final tolerance. The case: a
+// coarse split-bottom cell (d = 1 mm, H = 20 mm, 10 x 5 cells) at A = 0.07,
+// one adaptive cycle. The start mesh converges (22 Newton iterations to
+// the intermediate 1e-2); on the refined mesh (882 unknowns) Newton from
+// the carried-over solution stalls (residual 0.37) and the continuation
+// from the initial guess does not converge in its budget (with the
+// default 1000 iterations: a 4-cycle at 2.5e-2 in its last stage; here 100,
+// to keep the test short). Before the return to the mesh before, the solve
+// failed (exit 3); now Newton on the start mesh converges from its solution
+// (3 iterations). The reference, independent of the adaptive loop: the same
+// cell on the fixed 10 x 5 mesh (25 iterations), torques to 1e-9.
+TEST(MeshRefinement, ARefinedMeshThatDoesNotConvergeEndsTheRefinement)
+{
+  const std::vector<std::string> cell = {
+    "Material/Grain diameter=0.001",
+    "Discretization/Number of cells=10",
+    "Discretization/Number of cells along z=5",
+    "Geometry/Height=0.02",
+    "Rheology/Nonlocal amplitude=0.07",
+    "Nonlinear solver/Maximum iterations=100"};
+  auto run = [&](const std::vector<std::string> &more) {
+    auto overrides = cell;
+    overrides.insert(overrides.end(), more.begin(), more.end());
+    auto p           = read_prm("prm/split-bottom.prm", overrides);
+    p.solver.verbose = false;
+    SteadySolver<2> solver(p);
+    solver.setup();
+    Result r;
+    r.report = solver.solve();
+    EXPECT_TRUE(r.report.converged) << r.report.failure_reason;
+    r.torques = solver.wall_loads();
+    r.n_dofs  = solver.n_dofs();
+    return r;
+  };
+  const Result adaptive = run({"Mesh refinement/Type=adaptive",
+                               "Mesh refinement/Refinement cycles=1"});
+  const Result fixed    = run({"Mesh refinement/Type=fixed"});
+  EXPECT_FALSE(adaptive.report.refinement_stopped.empty());
+  ASSERT_EQ(adaptive.report.mesh_cycles.size(), 1u);
+  EXPECT_EQ(adaptive.report.mesh_cycles[0].tolerance,
+            read_prm("prm/split-bottom.prm", cell).solver.tolerance);
+  EXPECT_EQ(adaptive.n_dofs, fixed.n_dofs);
+  ASSERT_EQ(adaptive.torques.size(), 4u);
+  double sum = 0, largest = 0;
+  for (const auto &t : fixed.torques)
+    {
+      EXPECT_NEAR(adaptive.torques.at(t.first), t.second,
+                  1e-9 * std::abs(t.second))
+        << t.first;
+      sum += adaptive.torques.at(t.first);
+      largest = std::max(largest, std::abs(t.second));
+    }
+  EXPECT_LT(std::abs(sum) / largest, 1e-9); // the torque balance
+}

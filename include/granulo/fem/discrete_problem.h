@@ -10,6 +10,7 @@
 #include <deal.II/lac/affine_constraints.h>
 #include <deal.II/lac/sparse_matrix.h>
 #include <deal.II/lac/sparsity_pattern.h>
+#include <deal.II/grid/cell_id.h>
 #include <deal.II/lac/vector.h>
 
 #include <granulo/fem/discrete_problem_base.h>
@@ -52,6 +53,11 @@ namespace granulo::fem
     /// over to the new mesh (SolutionTransfer); the wall values are applied
     /// again and the hanging nodes made conforming.
     void refine_marked_cells();
+    /// Undo the last refine_marked_cells (coarsen the cells it made, refine
+    /// the ones it coarsened), carrying the current iterate back; false if
+    /// there is none to undo. An iterate carried over by that refinement
+    /// comes back exactly (the coarse space is a subspace of the fine one).
+    bool undo_last_refinement();
 
     // NonlinearProblem (the rest is DiscreteProblemBase's)
     void assemble_residual(const VectorType &u,
@@ -89,6 +95,9 @@ namespace granulo::fem
     double sum_over_processes(const double x) const override { return x; }
 
   private:
+    /// What the last refine_marked_cells did: the cells it refined and
+    /// the parents of the cells it coarsened.
+    std::vector<dealii::CellId> last_refined, last_coarsened;
     using MeshHolder<dealii::Triangulation<dim>>::triangulation;
     using Base = DiscreteProblemBase<dim>;
     using Base::current;

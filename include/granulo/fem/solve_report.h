@@ -44,6 +44,10 @@ namespace granulo::fem
     bool                warm_start            = false;
     /// Adaptive refinement: every mesh in order (empty on a fixed mesh).
     std::vector<MeshCycle> mesh_cycles;
+    /// Adaptive refinement stopped before its last cycle because a refined
+    /// mesh did not converge (why; empty otherwise): the mesh before it is
+    /// the last, solved to the final tolerance.
+    std::string refinement_stopped;
   };
 
   /// Add the iterations of one stage (continuation, fallback) to a run's
