@@ -145,6 +145,13 @@ namespace granulo::fem
   }
 
   template <int dim>
+  std::pair<double, double>
+  DiscreteProblem<dim>::initial_shear_rate_integrals() const
+  {
+    return this->shear_rate_integrals(this->relative_solution());
+  }
+
+  template <int dim>
   void DiscreteProblem<dim>::refine_marked_cells()
   {
     const timing::Scope scope("refinement/refine and transfer");

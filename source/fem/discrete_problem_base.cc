@@ -219,15 +219,10 @@ namespace granulo::fem
       return;
     current -= delta;
     // volume-weighted mean shear rate r |grad omega|
-    double rate = 0, volume = 0;
-    visit_cell_shear_rates(relevant_values(relative_solution()), false,
-                           [&](const auto &, const CellShearRate &cell) {
-                             rate += cell.rate * cell.volume;
-                             volume += cell.volume;
-                           });
-    rate               = sum_over_processes(rate);
-    volume             = sum_over_processes(volume);
-    const double C     = params.rheology.inverse_time_scale(
+    const auto   integrals = initial_shear_rate_integrals();
+    const double rate      = sum_over_processes(integrals.first);
+    const double volume    = sum_over_processes(integrals.second);
+    const double C         = params.rheology.inverse_time_scale(
       physics.pressure(scene.gap().centre));
     initial_I            = std::max(rate / volume / C, 1e-12);
     const double I_guess = std::max(rate / volume / C, 1e-8);
@@ -258,20 +253,45 @@ namespace granulo::fem
           return current[i];
       return 0.;
     }();
-    const double floor = 3.;
-    const unsigned int n_dofs = finite_element->n_dofs_per_cell();
+    const double         floor    = 3.;
+    const VectorType     relative = relative_solution();
+    const RelevantValues omega_values = relevant_values(relative);
+    const QGauss<dim>    quadrature(finite_element->degree + 1);
+    FEValues<dim>        fe_values(*finite_element, quadrature,
+                            update_gradients | update_quadrature_points |
+                              update_JxW_values);
+    const unsigned int   n_dofs = finite_element->n_dofs_per_cell();
     std::vector<types::global_dof_index> dofs(n_dofs);
     VectorType sum(current.size()), count(current.size());
-    visit_cell_shear_rates(
-      relevant_values(relative_solution()), true,
-      [&](const auto &cell, const CellShearRate &mean) {
-        const double C = params.rheology.inverse_time_scale(mean.pressure);
-        const double I = std::max(mean.rate / C, 1e-300);
+    for (const auto &cell : dof_handler.active_cell_iterators())
+      {
+        if (!cell->is_locally_owned() && !cell->is_ghost())
+          continue;
+        fe_values.reinit(cell);
+        cell->get_dof_indices(dofs);
+        double rate = 0, volume = 0, P = 0;
+        for (unsigned int q = 0; q < quadrature.size(); ++q)
+          {
+            Tensor<1, dim> grad;
+            for (unsigned int j = 0; j < n_dofs; ++j)
+              if (finite_element->system_to_component_index(j).first ==
+                  omega_component)
+                grad += omega_values(dofs[j]) * fe_values.shape_grad(j, q);
+            const Point<dim> &x  = fe_values.quadrature_point(q);
+            const double      s  = physics.radial_weight(x);
+            const double      dV = s * fe_values.JxW(q);
+            rate += s * grad.norm() * dV;
+            P += physics.pressure(x) * dV;
+            volume += dV;
+          }
+        rate /= volume;
+        P /= volume;
+        const double C = params.rheology.inverse_time_scale(P);
+        const double I = std::max(rate / C, 1e-300);
         const double log_g =
           std::max(std::log(std::max(C * I / params.rheology.mu_of_I(I),
                                      1e-300)),
                    uniform_log_g - floor);
-        cell->get_dof_indices(dofs);
         for (unsigned int j = 0; j < n_dofs; ++j)
           if (finite_element->system_to_component_index(j).first ==
                 h_component &&
@@ -280,7 +300,7 @@ namespace granulo::fem
               sum[local_index(dofs[j])] += log_g;
               count[local_index(dofs[j])] += 1;
             }
-      });
+      }
     for (unsigned int i = 0; i < current.size(); ++i)
       if (is_log_fluidity(i) && count[i] > 0)
         current[i] = sum[i] / count[i];
@@ -294,43 +314,32 @@ namespace granulo::fem
   }
 
   template <int dim>
-  template <typename CellAction>
-  void DiscreteProblemBase<dim>::visit_cell_shear_rates(
-    const RelevantValues &omega,
-    const bool            ghost_cells_too,
-    CellAction          &&action) const
+  template <typename VectorTypeWithGhosts>
+  std::pair<double, double> DiscreteProblemBase<dim>::shear_rate_integrals(
+    const VectorTypeWithGhosts &u) const
   {
-    const QGauss<dim>  quadrature(finite_element->degree + 1);
-    FEValues<dim>      fe_values(*finite_element, quadrature,
+    const QGauss<dim> quadrature(finite_element->degree + 1);
+    FEValues<dim>     fe_values(*finite_element, quadrature,
                             update_gradients | update_quadrature_points |
                               update_JxW_values);
-    const unsigned int n_dofs = finite_element->n_dofs_per_cell();
-    std::vector<types::global_dof_index> dofs(n_dofs);
+    std::vector<Tensor<1, dim>>      grad(quadrature.size());
+    const FEValuesExtractors::Scalar omega(omega_component);
+    double                           rate = 0, volume = 0;
     for (const auto &cell : dof_handler.active_cell_iterators())
-      {
-        if (!cell->is_locally_owned() && !(ghost_cells_too && cell->is_ghost()))
-          continue;
-        fe_values.reinit(cell);
-        cell->get_dof_indices(dofs);
-        CellShearRate mean{0., 0., 0.};
-        for (unsigned int q = 0; q < quadrature.size(); ++q)
-          {
-            Tensor<1, dim> grad;
-            for (unsigned int j = 0; j < n_dofs; ++j)
-              if (finite_element->system_to_component_index(j).first ==
-                  omega_component)
-                grad += omega(dofs[j]) * fe_values.shape_grad(j, q);
-            const Point<dim> &x  = fe_values.quadrature_point(q);
-            const double      s  = physics.radial_weight(x);
-            const double      dV = s * fe_values.JxW(q);
-            mean.rate += s * grad.norm() * dV;
-            mean.pressure += physics.pressure(x) * dV;
-            mean.volume += dV;
-          }
-        mean.rate /= mean.volume;
-        mean.pressure /= mean.volume;
-        action(cell, mean);
-      }
+      if (cell->is_locally_owned())
+        {
+          fe_values.reinit(cell);
+          fe_values[omega].get_function_gradients(u, grad);
+          for (unsigned int q = 0; q < quadrature.size(); ++q)
+            {
+              const double s =
+                physics.radial_weight(fe_values.quadrature_point(q));
+              const double dV = s * fe_values.JxW(q);
+              rate += s * grad[q].norm() * dV;
+              volume += dV;
+            }
+        }
+    return {rate, volume};
   }
 
   template <int dim>
@@ -572,4 +581,11 @@ namespace granulo::fem
 
   template class DiscreteProblemBase<1>;
   template class DiscreteProblemBase<2>;
+  template std::pair<double, double>
+  DiscreteProblemBase<1>::shear_rate_integrals(const Vector<double> &) const;
+  template std::pair<double, double>
+  DiscreteProblemBase<2>::shear_rate_integrals(const Vector<double> &) const;
+  template std::pair<double, double>
+  DiscreteProblemBase<2>::shear_rate_integrals(
+    const TrilinosWrappers::MPI::Vector &) const;
 } // namespace granulo::fem

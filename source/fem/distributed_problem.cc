@@ -245,6 +245,13 @@ namespace granulo::fem
   }
 
   template <int dim>
+  std::pair<double, double>
+  DistributedProblem<dim>::initial_shear_rate_integrals() const
+  {
+    return this->shear_rate_integrals(ghosted_solution());
+  }
+
+  template <int dim>
   void DistributedProblem<dim>::lift_changed()
   {
     if (this->use_rigid_lift)

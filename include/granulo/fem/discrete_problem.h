@@ -93,6 +93,7 @@ namespace granulo::fem
     typename DiscreteProblemBase<dim>::RelevantValues
            relevant_values(const VectorType &owned) const override;
     double sum_over_processes(const double x) const override { return x; }
+    std::pair<double, double> initial_shear_rate_integrals() const override;
 
   private:
     /// What the last refine_marked_cells did: the cells it refined and

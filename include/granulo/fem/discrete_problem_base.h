@@ -155,23 +155,20 @@ namespace granulo::fem
     virtual RelevantValues relevant_values(const VectorType &owned) const = 0;
     /// Sum of @p x over all processes.
     virtual double sum_over_processes(double x) const = 0;
+    /// Integrals over this process's cells of s r|grad omega| dV and dV
+    /// for the iterate (the mean shear rate of the initial guess); use
+    /// shear_rate_integrals().
+    virtual std::pair<double, double> initial_shear_rate_integrals() const = 0;
     /// Called whenever the lift has changed (a distributed problem updates
     /// the ghosted copy it assembles with).
     virtual void lift_changed() {}
 
-    /// s-weighted means over a cell of the shear rate r |grad omega| and
-    /// of the pressure, and its weighted volume (integral of s dV).
-    struct CellShearRate
-    {
-      double rate, pressure, volume;
-    };
-    /// Calls @p action(cell, mean) with the CellShearRate of omega (values
-    /// @p omega relative to the reference wall) on every locally owned
-    /// cell, and also on the ghost cells if @p ghost_cells_too.
-    template <typename CellAction>
-    void visit_cell_shear_rates(const RelevantValues &omega,
-                                bool                  ghost_cells_too,
-                                CellAction          &&action) const;
+    /// The integrals of initial_shear_rate_integrals() for @p u (a vector
+    /// with all locally relevant entries, omega relative to the reference
+    /// wall), over the locally owned cells.
+    template <typename VectorTypeWithGhosts>
+    std::pair<double, double>
+    shear_rate_integrals(const VectorTypeWithGhosts &u) const;
 
     /// The part of setup after the dofs, the constraints and the owned
     /// index set are made: the h-dof flags, the iterate, the lift, the

@@ -111,6 +111,7 @@ namespace granulo::fem
     typename DiscreteProblemBase<dim>::RelevantValues
            relevant_values(const VectorType &owned) const override;
     double sum_over_processes(double x) const override;
+    std::pair<double, double> initial_shear_rate_integrals() const override;
     void                      lift_changed() override;
 
   private:
