@@ -50,11 +50,11 @@ namespace granulo::fem
                       "and start the next mesh, so converging them to round-"
                       "off costs iterations that change nothing (split-"
                       "bottom example at 1e-2: same meshes, torques to 15 "
-                      "digits, 25 Newton iterations against 27 at 1e-3 and "
-                      "32 at 0; looser, or on coarse meshes, a cell "
+                      "digits, 17 Newton iterations against 24 at 0; at "
+                      "5e-2, which prm/split-bottom.prm sets, 15: a cell "
                       "whose indicator ties with the marking threshold can "
-                      "change sides). 0: the solver's Tolerance on every "
-                      "mesh.");
+                      "change sides, torques to 2e-6). 0: the solver's "
+                      "Tolerance on every mesh.");
     prm.leave_subsection();
   }
 

@@ -219,11 +219,15 @@ TEST(MeshRefinement, IntermediateMeshesToALooserToleranceSaveIterations)
 }
 
 // The split-bottom example (prm/split-bottom.prm: 40 x 30, two adaptive
-// cycles, 37,128 unknowns) with its Intermediate tolerance (1e-2, set in
-// the prm) against every mesh converged to the solver's tolerance (0): the same
-// meshes, torques to 1e-6 relative (measured: 1e-15), the same top
-// profile, and fewer Newton iterations (25 against 32: 17 + 3 + 5 against
-// 20 + 7 + 5; the last mesh to the solver's tolerance in both).
+// cycles, 37,136 unknowns) with its Intermediate tolerance (5e-2, set in
+// the prm) against every mesh converged to the solver's tolerance (0): a
+// cell whose indicator ties with the marking threshold can change sides
+// (measured: the last mesh 37,136 unknowns against 37,128), so the meshes
+// agree to a few unknowns, the torques to 1e-5 relative (measured 2.2e-6)
+// and the top profile to 5e-5 Omega (measured 9.0e-6; the discretisation
+// error of this set-up is 2.2e-4 Omega, bench/split-bottom/README.md), in
+// at most 15 Newton iterations against 24 (8 + 2 + 5 against 13 + 6 + 5;
+// the last mesh to the solver's tolerance in both).
 TEST(MeshRefinement, SplitBottomExampleIntermediateMeshesToItsTolerance)
 {
   auto run = [](const std::vector<std::string> &overrides) {
@@ -247,26 +251,24 @@ TEST(MeshRefinement, SplitBottomExampleIntermediateMeshesToItsTolerance)
   ASSERT_EQ(tight.report.mesh_cycles.size(), 3u);
   for (unsigned int c = 0; c < 3; ++c)
     {
-      EXPECT_EQ(loose.report.mesh_cycles[c].n_cells,
-                tight.report.mesh_cycles[c].n_cells);
-      EXPECT_EQ(loose.report.mesh_cycles[c].n_dofs,
-                tight.report.mesh_cycles[c].n_dofs);
+      EXPECT_NEAR(loose.report.mesh_cycles[c].n_dofs,
+                  tight.report.mesh_cycles[c].n_dofs,
+                  0.005 * tight.report.mesh_cycles[c].n_dofs);
       EXPECT_EQ(loose.report.mesh_cycles[c].tolerance,
-                c < 2 ? 1e-2 : final_tolerance);
+                c < 2 ? 5e-2 : final_tolerance);
     }
-  EXPECT_EQ(loose.n_dofs, 37128u);
   ASSERT_EQ(loose.torques.size(), 4u);
   for (const auto &t : tight.torques)
-    EXPECT_NEAR(loose.torques.at(t.first), t.second, 1e-6 * std::abs(t.second))
+    EXPECT_NEAR(loose.torques.at(t.first), t.second, 1e-5 * std::abs(t.second))
       << t.first;
   const auto loose_profile = loose_solver->profile();
   const auto tight_profile = tight_solver->profile();
   ASSERT_EQ(loose_profile.size(), tight_profile.size());
   for (unsigned int i = 0; i < loose_profile.size(); ++i)
-    EXPECT_NEAR(loose_profile[i].omega, tight_profile[i].omega, 1e-6 * 0.16)
+    EXPECT_NEAR(loose_profile[i].omega, tight_profile[i].omega, 5e-5 * 0.16)
       << "top profile point " << i;
   EXPECT_LT(loose.report.iterations, tight.report.iterations);
-  EXPECT_LE(loose.report.iterations, 25u);
+  EXPECT_LE(loose.report.iterations, 15u);
 }
 
 // When the cell budget stops the refinement before the last cycle, the
