@@ -29,9 +29,12 @@ namespace
     unsigned int                  n_dofs;
   };
 
-  Result solve(const std::vector<std::string> &overrides)
+  /// Solves @p prm_file (the thesis cell unless named) with @p overrides.
+  Result solve(const std::vector<std::string> &overrides,
+               const std::string &prm_file = "prm/thesis-cell.prm")
   {
-    auto            p = read_prm("prm/thesis-cell.prm", overrides);
+    auto p           = read_prm(prm_file, overrides);
+    p.solver.verbose = false;
     SteadySolver<2> solver(p);
     solver.setup();
     Result r;
@@ -47,6 +50,23 @@ namespace
     "Discretization/Number of cells along z=6",
     "Mesh refinement/Type=adaptive",
     "Mesh refinement/Refinement cycles=3"};
+  /// The discrete problem of the coarse adaptive thesis cell (12 x 6),
+  /// set up; for tests that refine and transfer by hand.
+  struct CoarseThesisCellProblem
+  {
+    ProblemParameters           p = [] {
+      auto q = read_prm("prm/thesis-cell.prm",
+                        {"Discretization/Number of cells=12",
+                         "Discretization/Number of cells along z=6",
+                         "Mesh refinement/Type=adaptive"});
+      q.solver.verbose = false;
+      return q;
+    }();
+    std::unique_ptr<Scene<2>> scene = make_scene<2>(p);
+    Physics<2>                physics{p};
+    DiscreteProblem<2>        problem{p, physics, *scene};
+    CoarseThesisCellProblem() { problem.setup(); }
+  };
 } // namespace
 
 TEST(MeshRefinement, HangingNodesKeepTheTorqueBalance)
@@ -98,15 +118,8 @@ TEST(MeshRefinement, ReachesTheTorqueOfAFineUniformMeshWithFewerUnknowns)
 // the omega solve in its line search converged only linearly.
 TEST(MeshRefinement, OmegaSolveAtFixedFluidityHasNoResidualWithHangingNodes)
 {
-  auto p = read_prm("prm/thesis-cell.prm",
-                    {"Discretization/Number of cells=12",
-                     "Discretization/Number of cells along z=6",
-                     "Mesh refinement/Type=adaptive"});
-  p.solver.verbose   = false;
-  const auto  scene  = make_scene<2>(p);
-  Physics<2>  physics(p);
-  DiscreteProblem<2> problem(p, physics, *scene);
-  problem.setup();
+  CoarseThesisCellProblem thesis;
+  DiscreteProblem<2>     &problem = thesis.problem;
   // refine the cells next to the bottom's inner corner: hanging nodes
   for (const auto &cell : problem.mesh().active_cell_iterators())
     if (cell->center()[0] < 0.075 && cell->center()[1] < 0.01)
@@ -300,15 +313,8 @@ TEST(MeshRefinement, TheMeshTheCellBudgetStopsOnIsConvergedFully)
 // only the mesh is checked there).
 TEST(MeshRefinement, UndoingARefinementGivesBackTheMeshAndTheIterate)
 {
-  auto p = read_prm("prm/thesis-cell.prm",
-                    {"Discretization/Number of cells=12",
-                     "Discretization/Number of cells along z=6",
-                     "Mesh refinement/Type=adaptive"});
-  p.solver.verbose = false;
-  const auto         scene = make_scene<2>(p);
-  Physics<2>         physics(p);
-  DiscreteProblem<2> problem(p, physics, *scene);
-  problem.setup();
+  CoarseThesisCellProblem thesis;
+  DiscreteProblem<2>     &problem = thesis.problem;
   EXPECT_FALSE(problem.undo_last_refinement()); // nothing to undo
   const auto refine_where = [&](const auto &inside) {
     for (const auto &cell : problem.mesh().active_cell_iterators())
@@ -383,16 +389,7 @@ TEST(MeshRefinement, ARefinedMeshThatDoesNotConvergeEndsTheRefinement)
   auto run = [&](const std::vector<std::string> &more) {
     auto overrides = cell;
     overrides.insert(overrides.end(), more.begin(), more.end());
-    auto p           = read_prm("prm/split-bottom.prm", overrides);
-    p.solver.verbose = false;
-    SteadySolver<2> solver(p);
-    solver.setup();
-    Result r;
-    r.report = solver.solve();
-    EXPECT_TRUE(r.report.converged) << r.report.failure_reason;
-    r.torques = solver.wall_loads();
-    r.n_dofs  = solver.n_dofs();
-    return r;
+    return solve(overrides, "prm/split-bottom.prm");
   };
   const Result adaptive = run({"Mesh refinement/Type=adaptive",
                                "Mesh refinement/Refinement cycles=1"});
