@@ -205,6 +205,41 @@ namespace granulo::fem
     };
     record(total, false);
     unsigned int linear_solves = total.linear_solves;
+    // The mesh whose record is the last one becomes the last mesh (the cell
+    // budget stops the refinement, or a refined mesh was undone): Newton
+    // from its solution to the final tolerance, at most max_iterations;
+    // if that fails and from_initial_guess_too, its configured strategy
+    // from the initial guess (Newton from a state converged to the
+    // intermediate tolerance can stall short of the final one: A = 0.05,
+    // at 2.1e-3 from 1e-2). Its iterations go to that mesh's record.
+    auto finish_on_last_mesh = [&](const unsigned int max_iterations,
+                                   const bool         from_initial_guess_too,
+                                   const Timer       &timer) {
+      reset_linear_solves();
+      SolveReport r =
+        newton::iterate(nl, final_tolerance, max_iterations, true);
+      linear_solves += nl.linear_solves();
+      unsigned int iterations = r.iterations;
+      if (!r.converged && from_initial_guess_too)
+        {
+          if (nl.verbose())
+            std::cout << "  Newton on it failed (" << r.failure_reason
+                      << "); the configured strategy from the initial guess"
+                      << std::endl;
+          append_stage(total, r);
+          nl.set_initial_guess();
+          r = solve_on_current_mesh(final_tolerance);
+          linear_solves += r.linear_solves;
+          iterations += r.iterations;
+        }
+      append_stage(total, r);
+      total.converged      = r.converged;
+      total.failure_reason = r.failure_reason;
+      auto &last           = total.mesh_cycles.back();
+      last.iterations += iterations;
+      last.tolerance   = final_tolerance;
+      last.wall_time_s += timer.wall_time();
+    };
     for (unsigned int cycle = 0;
          cycle < refinement.cycles && total.converged; ++cycle)
       {
@@ -224,18 +259,8 @@ namespace granulo::fem
             if (tolerance > final_tolerance)
               {
                 tolerance = final_tolerance;
-                Timer       last_timer;
-                reset_linear_solves();
-                SolveReport r = newton::iterate(nl, final_tolerance,
-                                                sp.max_iterations, true);
-                linear_solves += nl.linear_solves();
-                append_stage(total, r);
-                total.converged      = r.converged;
-                total.failure_reason = r.failure_reason;
-                auto &last           = total.mesh_cycles.back();
-                last.iterations += r.iterations;
-                last.tolerance   = final_tolerance;
-                last.wall_time_s += last_timer.wall_time();
+                Timer last_timer;
+                finish_on_last_mesh(sp.max_iterations, false, last_timer);
               }
             break;
           }
@@ -308,39 +333,12 @@ namespace granulo::fem
                             << " cells, " << n_dofs()
                             << " unknowns, the last" << std::endl;
                 tolerance = final_tolerance;
-                reset_linear_solves();
-                r = newton::iterate(nl, final_tolerance,
-                                    std::min(sp.max_iterations, 30u), true);
-                linear_solves += nl.linear_solves();
-                unsigned int iterations_back = r.iterations;
-                if (!r.converged)
-                  {
-                    // Newton from a state converged to the intermediate
-                    // tolerance can stall short of the final one (A = 0.05:
-                    // at 2.1e-3 from 1e-2): that mesh's configured
-                    // strategy again, to the final tolerance
-                    if (nl.verbose())
-                      std::cout << "  Newton on it failed (" << r.failure_reason
-                                << "); the configured strategy from the "
-                                   "initial guess"
-                                << std::endl;
-                    append_stage(total, r);
-                    nl.set_initial_guess();
-                    r = solve_on_current_mesh(final_tolerance);
-                    linear_solves += r.linear_solves;
-                    iterations_back += r.iterations;
-                  }
-                append_stage(total, r);
-                total.converged      = r.converged;
-                total.failure_reason = r.failure_reason;
+                finish_on_last_mesh(std::min(sp.max_iterations, 30u), true,
+                                    cycle_timer);
                 total.refinement_stopped =
                   "refinement cycle " + std::to_string(cycle + 1) +
                   " did not converge (" + why +
                   "): the mesh before it is the last";
-                auto &last = total.mesh_cycles.back();
-                last.iterations += iterations_back;
-                last.tolerance   = final_tolerance;
-                last.wall_time_s += cycle_timer.wall_time();
                 break;
               }
             total.converged      = false;
